@@ -1,0 +1,1 @@
+sph_add_application(sphInfo SOURCES sphInfo/sphInfo.cpp)

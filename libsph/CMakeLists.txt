@@ -1,0 +1,62 @@
+# libsph: one shared library (a static one would drop self-registrations and give plugins a
+# second registry). Each model is a .hpp/.cpp pair under src/<family>/; they are globbed so that
+# adding a model is adding a file pair.
+file(GLOB_RECURSE SPH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(sph SHARED ${SPH_SOURCES})
+add_library(sph::sph ALIAS sph)
+set_target_properties(sph PROPERTIES
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+    EXPORT_NAME sph)
+
+include(GenerateExportHeader)
+generate_export_header(sph EXPORT_FILE_NAME ${CMAKE_CURRENT_BINARY_DIR}/include/sph/core/Export.hpp)
+
+set(SPH_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_FULL_LIBDIR}/sph/plugins")
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/BuildInfo.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/include/sph/core/BuildInfo.hpp @ONLY)
+
+target_include_directories(sph
+    PUBLIC
+        $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+        $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_features(sph PUBLIC cxx_std_17)
+target_link_libraries(sph PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS}
+                          PRIVATE Boost::program_options)
+# VTK stays private: its headers appear only in src/io/.
+target_link_libraries(sph PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOXMLParser)
+if(SPH_WITH_OPENMP)
+    target_link_libraries(sph PUBLIC OpenMP::OpenMP_CXX)
+endif()
+target_compile_options(sph PRIVATE -Wall -Wextra)
+
+# ---- install and export: find_package(sph) for out-of-tree plugins -------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS sph EXPORT sphTargets
+    LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/sph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/include/sph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT sphTargets NAMESPACE sph:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sph)
+configure_package_config_file(cmake/sphConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/sphConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sph)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/sphConfigVersion.cmake
+    COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/sphConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/sphConfigVersion.cmake
+              cmake/sphPlugin.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/sph)
+
+# The build tree is a package too, so a plugin can be built against it without installing.
+export(EXPORT sphTargets NAMESPACE sph:: FILE ${PROJECT_BINARY_DIR}/sphTargets.cmake)
+file(WRITE ${PROJECT_BINARY_DIR}/sphConfig.cmake
+"include(CMakeFindDependencyMacro)
+find_dependency(Eigen3 3.3 NO_MODULE)
+find_dependency(OpenMP)
+include(\${CMAKE_CURRENT_LIST_DIR}/sphTargets.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/sphPlugin.cmake)
+")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/sphConfigVersion.cmake
+               ${PROJECT_BINARY_DIR}/sphConfigVersion.cmake COPYONLY)

@@ -1,0 +1,14 @@
+# Every tutorial, run as a user would (its Allrun), shortened where it is long, in a copy of the
+# case so the source tree stays clean. runTutorial.sh copies the case and runs Allrun there.
+function(sph_add_tutorial_test name dir)
+    cmake_parse_arguments(ARG "" "TIMEOUT" "LABELS;ARGS" ${ARGN})
+    if(NOT ARG_TIMEOUT)
+        set(ARG_TIMEOUT 600)
+    endif()
+    add_test(NAME tutorial.${name}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/runTutorial.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                     ${dir} ${CMAKE_CURRENT_BINARY_DIR}/${name} ${ARG_ARGS})
+    set_tests_properties(tutorial.${name} PROPERTIES LABELS "tutorial;${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+sph_add_tutorial_test(plugins.myKernel tutorials/plugins/myKernel)

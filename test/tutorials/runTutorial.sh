@@ -1,0 +1,14 @@
+#!/bin/bash
+# runTutorial.sh SOURCE_DIR BUILD_DIR TUTORIAL WORK_DIR [ARGS...]
+# Copies SOURCE_DIR/TUTORIAL into WORK_DIR/<tutorial path> (keeping the relative location of
+# etc/RunFunctions through SPH_PROJECT_DIR), runs its Allrun with ARGS and returns its status.
+set -eu
+source=$1 build=$2 tutorial=$3 work=$4
+shift 4
+rm -rf "$work"
+mkdir -p "$work"
+cp -r "$source/$tutorial/." "$work/"
+cd "$work"
+[ -x ./Allclean ] && ./Allclean > /dev/null 2>&1 || true
+export SPH_PROJECT_DIR=$source SPH_BUILD_DIR=$build
+./Allrun "$@"
