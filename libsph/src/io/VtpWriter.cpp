@@ -1,0 +1,200 @@
+// Particle sets to VTK XML PolyData (.vtp): appended raw binary, zlib-compressed, double
+// precision, one vertex cell per particle so ParaView draws points without a Glyph filter.
+// The file is written under a temporary name and renamed, so it is never seen half-written.
+#include "sph/io/ParticleIO.hpp"
+
+#include "sph/core/Error.hpp"
+
+#include <vtkCellArray.h>
+#include <vtkCommand.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkXMLPolyDataWriter.h>
+#include <vtkZLibDataCompressor.h>
+
+#include <algorithm>
+#include <set>
+#include <string>
+#include <system_error>
+
+namespace sph {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Collects VTK's error and warning messages so they become one sph::Error instead of text on the
+// terminal (an object with an observer does not print to vtkOutputWindow).
+class MessageCollector : public vtkCommand {
+public:
+    static MessageCollector* New() { return new MessageCollector; }
+    void Execute(vtkObject*, unsigned long, void* callData) override
+    {
+        std::string text = callData ? static_cast<const char*>(callData) : "unknown VTK error";
+        while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+        messages.push_back(text);
+    }
+    std::string joined() const
+    {
+        std::string out;
+        for (const auto& m : messages) out += (out.empty() ? "" : "; ") + m;
+        return out;
+    }
+    std::vector<std::string> messages;
+};
+
+[[noreturn]] void fail(const fs::path& file, const std::string& what)
+{
+    throw Error("Cannot write particle file '" + file.string() + "': " + what);
+}
+
+template <class T>
+void checkSize(const fs::path& file, const std::string& field, const std::vector<T>& f,
+               std::size_t n)
+{
+    if (f.size() != n) {
+        fail(file, "field '" + field + "' has " + std::to_string(f.size()) + " values for "
+                       + std::to_string(n) + " particles");
+    }
+}
+
+// Vectors are stored with 3 components whatever Dim is: ParaView's vector tools expect 3.
+template <int Dim>
+vtkSmartPointer<vtkDoubleArray> paddedVectors(const std::vector<Vec<Dim>>& v)
+{
+    auto array = vtkSmartPointer<vtkDoubleArray>::New();
+    array->SetNumberOfComponents(3);
+    array->SetNumberOfTuples(static_cast<vtkIdType>(v.size()));
+    double* out = array->GetPointer(0);
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        for (int d = 0; d < 3; ++d) out[3 * i + d] = d < Dim ? v[i][d] : 0.0;
+    }
+    return array;
+}
+
+} // namespace
+
+template <int Dim>
+void writeVtp(const fs::path& file, ParticleSet<Dim>& set, Real time)
+{
+    const std::size_t n = set.size();
+    const auto nId = static_cast<vtkIdType>(n);
+
+    // Validate everything before touching the disk.
+    std::set<std::string> names{"id"};
+    auto claim = [&](const std::string& name) {
+        if (name.empty()) fail(file, "a field has an empty name");
+        if (!names.insert(name).second) fail(file, "two fields are named '" + name + "'");
+    };
+    checkSize(file, "id", set.id, n);
+    const auto scalars = set.scalarFields();
+    const auto vectors = set.vectorFields();
+    const auto integers = set.integerFields();
+    for (const auto& [name, f] : scalars) { claim(name); checkSize(file, name, *f, n); }
+    for (const auto& [name, f] : vectors) { claim(name); checkSize(file, name, *f, n); }
+    for (const auto& [name, f] : integers) { claim(name); checkSize(file, name, *f, n); }
+
+    vtkNew<vtkPolyData> poly;
+
+    vtkNew<vtkPoints> points;
+    points->SetData(paddedVectors<Dim>(set.position));
+    poly->SetPoints(points);
+
+    // One VTK_VERTEX per particle: offsets 0..n, connectivity 0..n-1.
+    vtkNew<vtkIdTypeArray> offsets;
+    vtkNew<vtkIdTypeArray> connectivity;
+    offsets->SetNumberOfValues(nId + 1);
+    connectivity->SetNumberOfValues(nId);
+    for (vtkIdType i = 0; i < nId; ++i) {
+        offsets->SetValue(i, i);
+        connectivity->SetValue(i, i);
+    }
+    offsets->SetValue(nId, nId);
+    vtkNew<vtkCellArray> verts;
+    verts->SetData(offsets, connectivity);
+    poly->SetVerts(verts);
+
+    vtkPointData* pd = poly->GetPointData();
+    for (const auto& [name, f] : vectors) {
+        auto array = paddedVectors<Dim>(*f);
+        array->SetName(name.c_str());
+        pd->AddArray(array);
+    }
+    for (const auto& [name, f] : scalars) {
+        vtkNew<vtkDoubleArray> array;
+        array->SetName(name.c_str());
+        array->SetNumberOfValues(nId);
+        std::copy(f->begin(), f->end(), array->GetPointer(0));
+        pd->AddArray(array);
+    }
+    for (const auto& [name, f] : integers) {
+        vtkNew<vtkIntArray> array;
+        array->SetName(name.c_str());
+        array->SetNumberOfValues(nId);
+        std::copy(f->begin(), f->end(), array->GetPointer(0));
+        pd->AddArray(array);
+    }
+    {
+        vtkNew<vtkTypeInt64Array> array;
+        array->SetName("id");
+        array->SetNumberOfValues(nId);
+        std::copy(set.id.begin(), set.id.end(), array->GetPointer(0));
+        pd->AddArray(array);
+    }
+
+    // ParaView reads the time of a file from the field data array "TimeValue".
+    vtkNew<vtkDoubleArray> timeValue;
+    timeValue->SetName("TimeValue");
+    timeValue->SetNumberOfValues(1);
+    timeValue->SetValue(0, time);
+    poly->GetFieldData()->AddArray(timeValue);
+
+    const fs::path parent = file.parent_path();
+    std::error_code ec;
+    if (!parent.empty()) {
+        fs::create_directories(parent, ec);
+        if (ec) fail(file, "cannot create folder '" + parent.string() + "': " + ec.message());
+    }
+    const fs::path tmp = parent / ("." + file.filename().string() + ".tmp");
+
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    vtkNew<MessageCollector> messages;
+    writer->AddObserver(vtkCommand::ErrorEvent, messages);
+    writer->AddObserver(vtkCommand::WarningEvent, messages);
+    writer->SetInputData(poly);
+    writer->SetFileName(tmp.string().c_str());
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff(); // raw bytes after the XML, not base64: smaller and faster
+    writer->SetHeaderTypeToUInt64(); // arrays over 4 GiB
+    writer->SetIdTypeToInt64();
+    vtkNew<vtkZLibDataCompressor> compressor;
+    writer->SetCompressor(compressor);
+
+    const int ok = writer->Write();
+    if (ok != 1 || writer->GetErrorCode() != 0 || !messages->messages.empty()) {
+        fs::remove(tmp, ec);
+        const std::string why = messages->messages.empty() ? "VTK writer failed"
+                                                           : messages->joined();
+        fail(file, why);
+    }
+    fs::rename(tmp, file, ec);
+    if (ec) {
+        std::error_code ignored;
+        fs::remove(tmp, ignored);
+        fail(file, "cannot rename '" + tmp.string() + "': " + ec.message());
+    }
+}
+
+template SPH_EXPORT void writeVtp<1>(const fs::path&, ParticleSet<1>&, Real);
+template SPH_EXPORT void writeVtp<2>(const fs::path&, ParticleSet<2>&, Real);
+template SPH_EXPORT void writeVtp<3>(const fs::path&, ParticleSet<3>&, Real);
+
+} // namespace sph
