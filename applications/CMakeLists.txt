@@ -8,3 +8,5 @@ function(sph_add_application name)
 endfunction()
 
 add_subdirectory(utilities)
+add_subdirectory(consistencyTest)
+sph_add_application(damBreakFoam SOURCES damBreakFoam/damBreakFoam.cpp)

@@ -13,6 +13,7 @@ gtest_discover_tests(sphUnitTests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(plugin)
 add_subdirectory(tutorials)
+add_subdirectory(regression)
 if(SPH_BUILD_BENCHMARKS)
     add_subdirectory(benchmark)
 endif()

@@ -1,1 +1,2 @@
 sph_add_application(sphInfo SOURCES sphInfo/sphInfo.cpp)
+sph_add_application(generateParticles SOURCES generateParticles/generateParticles.cpp)

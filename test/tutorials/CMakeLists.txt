@@ -12,3 +12,8 @@ function(sph_add_tutorial_test name dir)
 endfunction()
 
 sph_add_tutorial_test(plugins.myKernel tutorials/plugins/myKernel)
+sph_add_tutorial_test(plugins.myCorrection tutorials/plugins/myCorrection)
+
+# The consistency tests of the corrections (methods.md §3), figures included (needs matplotlib).
+sph_add_tutorial_test(consistencyTest.discontinuous1D tutorials/consistencyTest/discontinuous1D TIMEOUT 120)
+sph_add_tutorial_test(consistencyTest.disordered2D tutorials/consistencyTest/disordered2D TIMEOUT 120)

@@ -1,0 +1,156 @@
+#pragma once
+// Particle-approximation corrections (methods.md §2), selected at run time from
+// `correction { type fpm; ... }` in system/sphSchemes: none (traditional SPH), cspm,
+// kernelGradientCorrection, fpm, kgf, and the discontinuity-aware dsph, dfpm, kgfDsph and
+// discontinuityAware (any correction + a cut).
+//
+// A correction turns PairData into Weights once per step (one virtual call per particle set,
+// never per pair). Models implement one template for all dimensions through CorrectionOf:
+//
+//   class Fpm : public CorrectionOf<Fpm> {
+//   public:
+//       explicit Fpm(const Dictionary& dict);
+//       template <int Dim, class Pairs>
+//       void computeWeights(const PairData<Dim>&, const Pairs& pairs, Weights<Dim>&) const;
+//   };
+//   const Register<Correction, Fpm> reg{"fpm", "Finite particle method (Liu, Xie & Liu 2005)"};
+//
+// `pairs(k)` says whether pair k enters the sums (AllPairs or MaskedPairs, PairData.hpp): that is
+// how a discontinuity cut reaches the model's per-particle routines without duplicated code. A
+// model may also implement only computeWeights(const PairData<Dim>&, Weights<Dim>&); it is then
+// cut through a filtered copy of the pair data (Correction::computeMasked).
+#include "sph/core/Dictionary.hpp"
+#include "sph/core/Export.hpp"
+#include "sph/core/Registry.hpp"
+#include "sph/corrections/PairData.hpp"
+
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+namespace sph {
+
+class SPH_EXPORT Correction {
+public:
+    using Registry = sph::Registry<Correction, const Dictionary&>;
+    static Registry& registry();
+    // Builds the correction named by dict's `type`; unknown types and keys are errors.
+    static std::unique_ptr<Correction> New(const Dictionary& dict);
+
+    explicit Correction(const Dictionary& dict);
+    virtual ~Correction() = default;
+
+    const std::string& type() const { return type_; }
+    // KGF needs no kernel gradient: callers may skip computing it.
+    virtual bool needsKernelGradient() const { return true; }
+    // Plain SPH builds no matrices: solvers may take a cheaper path.
+    virtual bool usesMatrices() const { return true; }
+
+    virtual void compute(const PairData<1>& p, Weights<1>& w) const = 0;
+    virtual void compute(const PairData<2>& p, Weights<2>& w) const = 0;
+    virtual void compute(const PairData<3>& p, Weights<3>& w) const = 0;
+
+    // The same weights with the pairs k where keep[k] == 0 left out of every sum (their weights
+    // are 0): the discontinuity cut. Models built on CorrectionOf pass the mask down to their
+    // per-particle routines; this default (for other models) runs compute() on a copy of the pair
+    // data with W, grad W and V zeroed on the cut pairs, equivalent for any model whose sums
+    // carry V_j. A self pair is never cut.
+    virtual void computeMasked(const PairData<1>& p, const PairMask& keep, Weights<1>& w) const;
+    virtual void computeMasked(const PairData<2>& p, const PairMask& keep, Weights<2>& w) const;
+    virtual void computeMasked(const PairData<3>& p, const PairMask& keep, Weights<3>& w) const;
+
+protected:
+    // sph::Error unless the per-pair arrays match the neighbour list (and grad W is there when
+    // the model needs it) and the mask, if any, has one entry per pair.
+    template <int Dim>
+    void checkInput(const PairData<Dim>& p, const PairMask* keep) const
+    {
+        checkSizes({p.list != nullptr, p.targets(), p.pairs(), p.x.size(), p.h.size(),
+                    p.self.size(), p.dx.size(), p.W.size(), p.gradW.size(), p.V.size(),
+                    keep ? keep->size() : p.pairs()});
+    }
+
+private:
+    struct Sizes {
+        bool hasList;
+        std::size_t targets, pairs, x, h, self, dx, W, gradW, V, mask;
+    };
+    void checkSizes(const Sizes& n) const;
+    template <int Dim>
+    void computeFiltered(const PairData<Dim>& p, const PairMask& keep, Weights<Dim>& w) const;
+
+    std::string type_;
+};
+
+namespace detail {
+// Whether Model has computeWeights<Dim>(PairData, Pairs, Weights) (the maskable form).
+template <class Model, int Dim, class = void>
+struct TakesPairSubset : std::false_type {};
+template <class Model, int Dim>
+using MaskedComputeWeights = decltype(std::declval<const Model&>().template computeWeights<Dim>(
+    std::declval<const PairData<Dim>&>(), std::declval<const MaskedPairs&>(),
+    std::declval<Weights<Dim>&>()));
+template <class Model, int Dim>
+struct TakesPairSubset<Model, Dim, std::void_t<MaskedComputeWeights<Model, Dim>>>
+    : std::true_type {};
+} // namespace detail
+
+template <class Model>
+class CorrectionOf : public Correction {
+public:
+    using Correction::Correction;
+    void compute(const PairData<1>& p, Weights<1>& w) const override { run(p, w); }
+    void compute(const PairData<2>& p, Weights<2>& w) const override { run(p, w); }
+    void compute(const PairData<3>& p, Weights<3>& w) const override { run(p, w); }
+    void computeMasked(const PairData<1>& p, const PairMask& keep, Weights<1>& w) const override
+    {
+        runMasked(p, keep, w);
+    }
+    void computeMasked(const PairData<2>& p, const PairMask& keep, Weights<2>& w) const override
+    {
+        runMasked(p, keep, w);
+    }
+    void computeMasked(const PairData<3>& p, const PairMask& keep, Weights<3>& w) const override
+    {
+        runMasked(p, keep, w);
+    }
+
+private:
+    template <int Dim>
+    void run(const PairData<Dim>& p, Weights<Dim>& w) const
+    {
+        checkInput(p, nullptr);
+        w.resize(p.targets(), p.pairs());
+        const Model& model = static_cast<const Model&>(*this);
+        if constexpr (detail::TakesPairSubset<Model, Dim>::value) {
+            model.template computeWeights<Dim>(p, AllPairs{}, w);
+        } else {
+            model.template computeWeights<Dim>(p, w);
+        }
+        countFallbacks(w);
+    }
+
+    template <int Dim>
+    void runMasked(const PairData<Dim>& p, const PairMask& keep, Weights<Dim>& w) const
+    {
+        if constexpr (detail::TakesPairSubset<Model, Dim>::value) {
+            checkInput(p, &keep);
+            w.resize(p.targets(), p.pairs());
+            static_cast<const Model&>(*this).template computeWeights<Dim>(
+                p, MaskedPairs{keep.data()}, w);
+            countFallbacks(w);
+        } else {
+            Correction::computeMasked(p, keep, w); // filtered copy, then compute()
+        }
+    }
+
+    template <int Dim>
+    static void countFallbacks(Weights<Dim>& w)
+    {
+        w.fallbacks = 0;
+        for (int l : w.level) w.fallbacks += l > 0 ? 1 : 0;
+    }
+};
+
+} // namespace sph

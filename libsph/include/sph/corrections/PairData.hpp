@@ -1,0 +1,91 @@
+#pragma once
+// Per-pair inputs of the particle approximations, aligned with a NeighbourList (pair k is the
+// k-th entry of list->neighbours), and the weights the corrections produce from them.
+//
+// Every correction is a linear operator (methods.md §2): for target i it yields value weights
+// a_k and gradient weights b_k (pair k = (i, j)) with
+//     <f>_i = sum_k a_k f_j,      <grad f>_i = sum_k b_k f_j.
+// Difference forms such as sum_j (f_j - f_i) L grad W V_j are folded into the self pair's weight,
+// so targets and sources must be the same set (the list includes i itself). The weights are
+// computed once per step and reused for every field (density, velocity, pressure, colour).
+#include "sph/core/Export.hpp"
+#include "sph/core/Types.hpp"
+#include "sph/kernels/Kernel.hpp"
+#include "sph/particles/NeighbourList.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace sph {
+
+template <int Dim>
+struct PairData {
+    const NeighbourList* list = nullptr;
+    std::vector<Vec<Dim>> x;       // per target: position x_i
+    std::vector<Real> h;           // per target: smoothing length h_i (scales the matrices)
+    std::vector<Index> self;       // per target: the pair index of (i, i)
+    std::vector<Vec<Dim>> dx;      // per pair: d_ij = x_j - x_i
+    std::vector<Real> W;           // per pair: W_ij
+    std::vector<Vec<Dim>> gradW;   // per pair: grad_i W_ij (empty if not needed)
+    std::vector<Real> V;           // per pair: V_j = m_j / rho_j
+    std::vector<int> region;       // per particle (optional): region / phase id for cuts;
+                                   // buildPairData leaves it as it is (the caller fills it)
+
+    std::size_t targets() const { return list ? list->size() : 0; }
+    std::size_t pairs() const { return list ? list->pairs() : 0; }
+};
+
+// How the smoothing length of a pair is chosen: h_i of the target (gather form, the paper's 1D
+// tests) or the mean (h_i + h_j)/2 (flow solvers, symmetric in i and j).
+enum class PairSmoothing { Gather, Average };
+
+// Fills `out` for the particles at `positions` (volumes V, smoothing lengths h) and their
+// neighbour list (which must contain each i itself, else sph::Error). Kernel values are computed
+// by batched kernel calls (one per thread over a contiguous block of pairs); gradients only when
+// `withGradient` (KGF needs none). OpenMP over targets. `out` keeps a pointer to `list`, which
+// must outlive it. Storage is reused when `out` is refilled every step.
+template <int Dim>
+SPH_EXPORT void buildPairData(const Kernel& kernel, const std::vector<Vec<Dim>>& positions,
+                              const std::vector<Real>& volume, const std::vector<Real>& h,
+                              const NeighbourList& list, PairSmoothing smoothing, bool withGradient,
+                              PairData<Dim>& out);
+
+// Pair subsets for the per-particle routines (the discontinuity cut): a predicate on the pair
+// index k. AllPairs compiles to no test at all; MaskedPairs reads a per-pair mask.
+using PairMask = std::vector<std::uint8_t>; // per pair: 1 = pair enters i's sums, 0 = cut
+struct AllPairs {
+    bool operator()(Index) const { return true; }
+};
+struct MaskedPairs {
+    const std::uint8_t* keep;
+    bool operator()(Index k) const { return keep[k] != 0; }
+};
+
+template <int Dim>
+struct Weights {
+    std::vector<Real> a;     // per pair: value weights
+    std::vector<Vec<Dim>> b; // per pair: gradient weights
+    std::vector<int> level;  // per target: 0 = the selected method, 1, 2 ... = fallback steps taken
+    std::size_t fallbacks = 0; // targets with level > 0
+
+    void resize(std::size_t targets, std::size_t pairs)
+    {
+        a.assign(pairs, 0.0);
+        b.assign(pairs, Vec<Dim>::Zero());
+        level.assign(targets, 0);
+        fallbacks = 0;
+    }
+};
+
+// Operators applying weights to fields (OpenMP over targets).
+template <int Dim>
+SPH_EXPORT void interpolate(const NeighbourList& list, const Weights<Dim>& w,
+                            const std::vector<Real>& f, std::vector<Real>& out);
+template <int Dim>
+SPH_EXPORT void gradient(const NeighbourList& list, const Weights<Dim>& w,
+                         const std::vector<Real>& f, std::vector<Vec<Dim>>& out);
+template <int Dim>
+SPH_EXPORT void divergence(const NeighbourList& list, const Weights<Dim>& w,
+                           const std::vector<Vec<Dim>>& v, std::vector<Real>& out);
+
+} // namespace sph

@@ -1,0 +1,69 @@
+#pragma once
+// Function objects (OpenFOAM's term): measurements taken during a run, listed in
+// system/controlDict `functions { <name> { type surgeFront; ... } }`, each writing
+// postProcessing/<name>/<startTime>/<name>.dat (see DataFile). They are built once and called
+// after every step; each decides from its `writeEvery` (steps, default 1) when to write a row.
+// Models implement one template for all dimensions through FunctionObjectOf (as corrections do).
+#include "sph/core/Dictionary.hpp"
+#include "sph/core/Export.hpp"
+#include "sph/core/Registry.hpp"
+#include "sph/physics/FluidSystem.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sph {
+
+// What a function object needs to know about the run that builds it.
+struct FunctionObjectContext {
+    std::filesystem::path caseRoot;
+    std::string startTimeName = "0"; // the folder under postProcessing/<name>/
+    Real startTime = 0.0;
+    bool restart = false;            // continue existing files, dropping rows at or after startTime
+    int dimension = 2;
+};
+
+class SPH_EXPORT FunctionObject {
+public:
+    using Registry = sph::Registry<FunctionObject, const std::string&, const Dictionary&,
+                                   const FunctionObjectContext&>;
+    static Registry& registry();
+    // Builds every entry of a `functions { ... }` dictionary (each a sub-dictionary with `type`).
+    static std::vector<std::unique_ptr<FunctionObject>> New(const Dictionary& functions,
+                                                            const FunctionObjectContext& context);
+
+    FunctionObject(const std::string& name, const Dictionary& dict, const FunctionObjectContext& context);
+    virtual ~FunctionObject() = default;
+
+    const std::string& name() const { return name_; }
+    const FunctionObjectContext& context() const { return context_; }
+
+    // Called after every step (and once at the start); writes when the step is due.
+    void execute(const FluidSystem<1>& s) { if (due(s.step)) write(s); }
+    void execute(const FluidSystem<2>& s) { if (due(s.step)) write(s); }
+    void execute(const FluidSystem<3>& s) { if (due(s.step)) write(s); }
+
+    virtual void write(const FluidSystem<1>& s) = 0;
+    virtual void write(const FluidSystem<2>& s) = 0;
+    virtual void write(const FluidSystem<3>& s) = 0;
+
+private:
+    bool due(Index step) const { return writeEvery_ <= 1 || step % writeEvery_ == 0; }
+
+    std::string name_;
+    FunctionObjectContext context_;
+    Index writeEvery_;
+};
+
+template <class Model>
+class FunctionObjectOf : public FunctionObject {
+public:
+    using FunctionObject::FunctionObject;
+    void write(const FluidSystem<1>& s) override { static_cast<Model&>(*this).template writeRow<1>(s); }
+    void write(const FluidSystem<2>& s) override { static_cast<Model&>(*this).template writeRow<2>(s); }
+    void write(const FluidSystem<3>& s) override { static_cast<Model&>(*this).template writeRow<3>(s); }
+};
+
+} // namespace sph

@@ -1,0 +1,149 @@
+#pragma once
+// Weakly compressible SPH (methods.md §4, methods-reference.md §3): the solver core shared by
+// damBreakFoam and dropletSolver.
+//
+//   d rho_i/dt = -rho_i <div v>_i + delta h c0 sum_j V_j psi_ij . grad_i W_ij      (fluid j only)
+//   d v_i/dt   = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij + viscous + g
+//
+// Where the selected correction (system/sphSchemes correction) is applied, and why:
+//  - the velocity divergence of the continuity equation, <div v>_i = sum_j b_ij . (v_j - v_i):
+//    the corrected divergence is exact for linear velocity fields up to the free surface and the
+//    walls, where plain SPH underestimates it (truncated support);
+//  - the density gradient of delta-SPH (Antuono et al. 2010), <grad rho>_i = sum_j b_ij (rho_j -
+//    rho_i): the renormalised gradient the scheme is defined with;
+//  - the pressure force keeps the symmetric SPH form: it conserves momentum exactly and gives
+//    p = 0 at the free surface without a surface condition; a corrected pressure gradient is not
+//    antisymmetric and drifts in long runs (methods-reference §1.8.2). `pressureGradient corrected`
+//    in sphSchemes selects sum_j b_ij (p_j - p_i) / rho_i instead, for experiments.
+// At the free surface and in splashes the correction falls back per particle (fpm/kgf -> cspm ->
+// none) as its degeneracy test decides; the level is written as the field `fallbackLevel`.
+//
+// Walls: fixed dummy particles (several layers) whose pressure is extrapolated from the fluid
+// (Adami, Hu & Adams 2012, eq. 27) and whose density follows from the inverse equation of state;
+// their velocity for the viscous terms is the no-slip extrapolation -sum v_f W / sum W.
+//
+// Time integration: drift-kick-drift with a staggered density (Zhang, Rezavand & Hu 2020), one
+// neighbour search and two pair passes per step:
+//   x += dt/2 v;  rho += dt/2 drho;  a = momentum(x, rho, v);  v += dt a;
+//   drho = continuity(x, rho, v);  rho += dt/2 drho;  x += dt/2 v
+// The rates of the last step are state (fields `acceleration`, `densityRate`), written to every
+// time directory, so a restart continues exactly where the uninterrupted run was.
+//
+// Each step dispatches once to a pair loop specialised on the selected terms (density diffusion,
+// artificial viscosity, laminar viscosity, walls, gravity, correction): terms a case does not
+// select are not in its loop.
+#include "sph/case/Case.hpp"
+#include "sph/corrections/Correction.hpp"
+#include "sph/core/Export.hpp"
+#include "sph/kernels/Kernel.hpp"
+#include "sph/particles/NeighbourList.hpp"
+#include "sph/physics/EquationOfState.hpp"
+#include "sph/physics/FluidSystem.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sph {
+
+template <int Dim>
+class SurfaceForce; // surface tension (dropletSolver)
+
+// Everything the solver reads from the case, gathered once (and checked for unknown keys).
+struct SPH_EXPORT WcsphSettings {
+    // constant/physicalProperties
+    Real rho0 = 1000.0;
+    Real mu = 0.0;                    // dynamic viscosity (Morris et al. 1997 laminar term)
+    // system/sphSchemes
+    enum class Diffusion { None, DeltaSph, MolteniColagrossi };
+    Diffusion diffusion = Diffusion::DeltaSph;
+    Real delta = 0.1;
+    Real alpha = 0.0;                 // Monaghan artificial viscosity (0 = off)
+    bool correctedPressureGradient = false;
+    // system/sphSolution
+    Real cfl = 0.25;                  // dt <= cfl h / (c0 + max|v|)
+    Real viscousNumber = 0.125;       // dt <= viscousNumber h^2 / nu
+    Real forceNumber = 0.25;          // dt <= forceNumber sqrt(h / max|a|)
+    Real maxDeltaT = 1e300;
+    Real minDeltaT = 1e-12;           // guard: a smaller step means the run has blown up
+    Real densityMin = 0.5;            // guard: rho / rho0 must stay in [densityMin, densityMax]
+    Real densityMax = 1.5;
+    bool hasDomain = false;           // guard: particles must stay in [domainMin, domainMax]
+    std::vector<Real> domainMin, domainMax;
+};
+
+struct StepReport {
+    Real dt = 0.0;
+    std::string limit;  // "cfl", "viscous", "force", "capillary", "maxDeltaT", "output"
+};
+
+template <int Dim>
+class SPH_EXPORT WcsphSolver {
+public:
+    // Reads the schemes, properties and controls of the case; gravity comes from system.gravity.
+    WcsphSolver(Case& c, FluidSystem<Dim>& system);
+    ~WcsphSolver();
+
+    const WcsphSettings& settings() const { return settings_; }
+    const Kernel& kernel() const { return *kernel_; }
+    const Correction& correction() const { return *correction_; }
+    const EquationOfState& eos() const { return *eos_; }
+    Real h() const { return h_; }
+
+    // Computes the rates of the current state (at the start of a new run).
+    void initialise(bool ratesFromState);
+
+    // The largest stable step of the current state and which limit decides it.
+    StepReport stableStep() const;
+
+    // One step of size dt.
+    void step(Real dt);
+
+    // Evaluates acceleration and density rate of the current state (also updates pressure,
+    // wall pressure and density, fallback levels).
+    void evaluateRates();
+
+    void setSurfaceForce(SurfaceForce<Dim>* f) { surface_ = f; }
+
+    // Particle interactions of the last evaluation (fluid-target pairs).
+    std::size_t pairs() const { return fluidList_.pairs(); }
+
+private:
+    void prepare();    // sort, neighbours, wall pressure, pair data, correction weights
+    void momentum();   // acceleration (and delta-SPH's density gradient)
+    void continuity(); // density rate with the current velocity
+    template <bool Artificial, bool Laminar, bool Walls, bool Gravity, bool Corrected, bool DensityGradient>
+    void momentumPass();
+    template <bool Diffusion, bool Walls, bool Corrected>
+    void continuityPass();
+    template <bool Corrected>
+    Vec<Dim> gradientWeight(std::size_t k) const;
+    void wallPressure();
+    void buildPairs();
+
+    FluidSystem<Dim>& s_;
+    WcsphSettings settings_;
+    std::unique_ptr<Kernel> kernel_;
+    std::unique_ptr<Correction> correction_;
+    std::unique_ptr<EquationOfState> eos_;
+    SurfaceForce<Dim>* surface_ = nullptr;
+    Real h_ = 0.0;
+    Real radius_ = 0.0;
+    bool corrected_ = false;
+
+    // Work arrays, reused every step (sources = fluid then wall particles).
+    CellGrid<Dim> grid_;
+    NeighbourList fluidList_, wallList_;
+    std::vector<Vec<Dim>> x_, v_;
+    std::vector<Real> rho_, p_, m_;
+    PairData<Dim> pairs_;
+    Weights<Dim> weights_;
+    std::vector<Real> r_, hPair_, dWdr_;
+    std::vector<Vec<Dim>> gradRho_;
+};
+
+extern template class WcsphSolver<1>;
+extern template class WcsphSolver<2>;
+extern template class WcsphSolver<3>;
+
+} // namespace sph

@@ -1,0 +1,83 @@
+// `columnHeight`: residual column height at the back wall, eta/(n^2 a) vs t sqrt(g/a)
+// (Martin & Moyce 1952).
+#include "ColumnHeight.hpp"
+
+#include "SurgeFront.hpp"
+
+#include <cmath>
+#include <vector>
+
+namespace sph {
+
+namespace {
+
+// A length keyword given in metres, or by default `spacings` particle spacings.
+Real lengthOrSpacings(const std::optional<Real>& value, Real spacings, Real dx,
+                      const std::string& name, const char* key)
+{
+    if (value) return *value;
+    if (!(dx > 0.0)) {
+        throw Error("Function object '" + name + "': " + key + " defaults to "
+                    + std::to_string(spacings) + " dx, but the particle spacing dx is not set"
+                    + " (give " + key + " explicitly)");
+    }
+    return spacings * dx;
+}
+
+} // namespace
+
+ColumnHeight::ColumnHeight(const std::string& name, const Dictionary& dict,
+                           const FunctionObjectContext& context)
+    : FunctionObjectOf(name, dict, context),
+      H0_(dict.get<Real>("H")),
+      a_(dict.get<Real>("L")),
+      wallPosition_(dict.getOrDefault<Real>("wallPosition", 0.0)),
+      floorPosition_(dict.getOrDefault<Real>("floorPosition", 0.0)),
+      band_(dict.getOptional<Real>("band")),
+      frontOffset_(dict.getOptional<Real>("frontOffset")),
+      splashDistance_(dict.getOptional<Real>("splashDistance"))
+{
+    if (context.dimension < 2) {
+        dict.error("type", "columnHeight needs a vertical axis: the case is 1D");
+    }
+    if (!(H0_ > 0.0)) dict.error("H", "H (the initial column height) must be positive");
+    if (!(a_ > 0.0)) dict.error("L", "L (the initial column width) must be positive");
+    if (band_ && !(*band_ > 0.0)) dict.error("band", "band must be positive");
+    if (splashDistance_ && !(*splashDistance_ >= 0.0)) {
+        dict.error("splashDistance", "splashDistance must be >= 0 (0 switches it off)");
+    }
+    dict.checkUnknownKeys({"type"}); // before the file is created: a typo leaves no empty file
+    file_.emplace(context.caseRoot, name, context.startTime,
+                  std::vector<std::string>{"height", "tau", "H"}, context.restart);
+}
+
+template <int Dim>
+void ColumnHeight::writeRow(const FluidSystem<Dim>& s)
+{
+    if constexpr (Dim < 2) {
+        throw Error("Function object '" + name() + "' (columnHeight) needs a 2D or 3D case");
+    } else {
+        const Real band = lengthOrSpacings(band_, 2.0, s.dx, name(), "band");
+        const Real offset = lengthOrSpacings(frontOffset_, 0.5, s.dx, name(), "frontOffset");
+        const Real splash = lengthOrSpacings(splashDistance_, 2.0, s.dx, name(), "splashDistance");
+        const auto& x = s.fluid.position;
+        std::vector<char> inBand(x.size());
+        for (std::size_t i = 0; i < x.size(); ++i) inBand[i] = x[i][0] < wallPosition_ + band;
+        const Real top = SurgeFront::outermost<Dim>(x, Dim - 1, inBand, splash);
+        const Real height = top - floorPosition_ + offset;
+        const Real g = s.gravity.norm();
+        file_->write(s.time, {height, s.time * std::sqrt(g / a_), height / H0_});
+    }
+}
+
+template void ColumnHeight::writeRow<1>(const FluidSystem<1>&);
+template void ColumnHeight::writeRow<2>(const FluidSystem<2>&);
+template void ColumnHeight::writeRow<3>(const FluidSystem<3>&);
+
+} // namespace sph
+
+namespace {
+const sph::Register<sph::FunctionObject, sph::ColumnHeight> reg{
+    "columnHeight", "Residual column height at the back wall, eta/(n^2 a) vs t sqrt(g/a) "
+                    "(Martin & Moyce 1952)"};
+} // namespace

@@ -1,0 +1,54 @@
+#pragma once
+// `surgeFront`: the leading edge of a dam-break surge along +x, in Martin & Moyce (1952) scaling
+// (Phil. Trans. R. Soc. A 244:312; methods.md §5, methods-reference.md §4.1):
+//   xFront = max_i x_i - wallPosition + frontOffset,   Z = xFront / L,   T = t sqrt(2 g / L),
+// g = |gravity|, L the initial column width (n^2 = 2 column: height 2 L). Columns: time xFront T Z.
+//
+// Choices:
+// - frontOffset (length, default dx/2): a particle stands for the volume dx^dim around its
+//   centre, so the fluid ends half a spacing beyond the outermost centre. With the default the
+//   initial column (centres at wallPosition + dx/2 ... L - dx/2) gives Z(0) = 1 exactly, as in
+//   the experiment; `frontOffset 0;` gives PySPH's convention (max particle x).
+// - splashDistance (length, default 2 dx; 0 switches it off): a particle counts for the front only
+//   if another fluid particle lies closer than this. A lone particle ahead of the jet is spray,
+//   and the experiment's front is the edge of the continuous water body; one particle of spray
+//   would otherwise make the measured front jump ahead. Anything attached to the jet, even a one-particle film (neighbours at
+//   about dx), still counts. The candidates are visited from the largest x down, so the cost is one
+//   heap and one cell grid of the fluid per write.
+// If no fluid particle qualifies, xFront and Z are NaN.
+//
+// Keywords: type surgeFront; L (required, > 0); wallPosition (default 0); frontOffset
+// (default 0.5 dx); splashDistance (default 2 dx); writeEvery (steps, default 1).
+#include "sph/functionObjects/DataFile.hpp"
+#include "sph/functionObjects/FunctionObject.hpp"
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sph {
+
+class SurgeFront : public FunctionObjectOf<SurgeFront> {
+public:
+    SurgeFront(const std::string& name, const Dictionary& dict,
+               const FunctionObjectContext& context);
+
+    template <int Dim>
+    void writeRow(const FluidSystem<Dim>& s);
+
+    // The largest coordinate `axis` of the positions x[i] with candidate[i] != 0 (every i if
+    // candidate is empty), skipping particles with no other point of x closer than splashDistance
+    // (none skipped if it is 0); NaN if none is left. Shared with columnHeight.
+    template <int Dim>
+    static Real outermost(const std::vector<Vec<Dim>>& x, int axis,
+                          const std::vector<char>& candidate, Real splashDistance);
+
+private:
+    Real L_;
+    Real wallPosition_;
+    std::optional<Real> frontOffset_;
+    std::optional<Real> splashDistance_;
+    std::optional<DataFile> file_;
+};
+
+} // namespace sph

@@ -1,0 +1,573 @@
+// Particle generation from system/particleDict (keywords and rules: ParticleGenerator.hpp).
+// Walls are filled first, then fluid blocks, then fluid shapes; every particle goes through one
+// spatial hash (cells of size dx), which drops coincident particles of the same kind and rejects
+// any pair closer than dx, so the result is a set of lattices with spacing at least dx.
+#include "sph/particles/ParticleGenerator.hpp"
+
+#include "sph/physics/EquationOfState.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <unordered_map>
+#include <vector>
+
+namespace sph {
+
+namespace {
+
+// Tolerance, in units of dx, for "on the lattice", "coincident" and "closer than dx".
+constexpr Real tol = 1e-6;
+// Refuse regions that would create more particles than this (a dx typed wrong, most likely).
+constexpr Real maxParticles = 2e9;
+
+std::string num(Real x)
+{
+    std::ostringstream s;
+    s.precision(12);
+    s << x;
+    return s.str();
+}
+
+template <int Dim>
+std::string vecStr(const Vec<Dim>& x)
+{
+    std::string s = "(";
+    for (int a = 0; a < Dim; ++a) s += (a ? " " : "") + num(x[a]);
+    return s + ")";
+}
+
+const char* axisName(int a) { return a == 0 ? "x" : a == 1 ? "y" : "z"; }
+
+// The dictionaries of an entry `key ( { ... } { ... } );`.
+std::vector<const Dictionary*> dictList(const Dictionary& d, const std::string& key)
+{
+    const Entry& e = d.entry(key);
+    if (e.isDict() || e.values.size() != 1 || !e.values[0].isList()) {
+        d.error(key, "Entry '" + key + "' must be a list of dictionaries",
+                "write " + key + " ( { ... } { ... } );");
+    }
+    std::vector<const Dictionary*> out;
+    for (const Value& item : e.values[0].items) {
+        if (!item.isDict()) detail::wrongType(item, d, key, "a dictionary { ... } in the list");
+        out.push_back(item.dict.get());
+    }
+    return out;
+}
+
+// An error about a whole region (a dictionary in a list): "<what> in system/particleDict line 9,
+// entry 'fluid/blocks'; <detail>".
+[[noreturn]] void regionError(const Dictionary& d, const std::string& what, const std::string& detail)
+{
+    throw Error(what + " in " + d.location().str() + ", entry '" + d.path() + "'; " + detail);
+}
+
+// "the fluid block at system/particleDict line 9"
+std::string describe(const std::string& kind, const Dictionary& d)
+{
+    return "the " + kind + " at " + d.location().str();
+}
+
+// min and max of a box-like region: vectors of Dim components with min < max everywhere.
+template <int Dim>
+std::pair<Vec<Dim>, Vec<Dim>> readBounds(const Dictionary& d)
+{
+    const Vec<Dim> lo = d.get<Vec<Dim>>("min");
+    const Vec<Dim> hi = d.get<Vec<Dim>>("max");
+    for (int a = 0; a < Dim; ++a) {
+        if (!(hi[a] > lo[a])) {
+            d.error("max", "max must be greater than min in every direction",
+                    "min " + vecStr<Dim>(lo) + ", max " + vecStr<Dim>(hi) + " along "
+                        + axisName(a));
+        }
+    }
+    return {lo, hi};
+}
+
+// Number of lattice points lo + (i + 1/2) dx inside [lo, hi): i < (hi - lo)/dx - 1/2.
+long long latticeCount(Real extent, Real dx)
+{
+    return std::max(0LL, static_cast<long long>(std::ceil(extent / dx - 0.5 - tol)));
+}
+
+// Calls f(i) for every integer vector lo <= i < hi, the first component fastest.
+template <int Dim, class F>
+void forEachIndex(const std::array<long long, Dim>& lo, const std::array<long long, Dim>& hi, F&& f)
+{
+    for (int a = 0; a < Dim; ++a) {
+        if (hi[a] <= lo[a]) return;
+    }
+    std::array<long long, Dim> i = lo;
+    while (true) {
+        f(i);
+        int a = 0;
+        while (a < Dim && ++i[a] == hi[a]) {
+            i[a] = lo[a];
+            ++a;
+        }
+        if (a == Dim) return;
+    }
+}
+
+template <int Dim>
+void checkCount(const Dictionary& d, const std::array<long long, Dim>& lo,
+                const std::array<long long, Dim>& hi, Real dx)
+{
+    Real n = 1;
+    for (int a = 0; a < Dim; ++a) n *= Real(hi[a] - lo[a]);
+    if (n > maxParticles) {
+        regionError(d, "This region would need about " + num(n) + " lattice points",
+                "dx = " + num(dx) + " is too small for it (at most " + num(maxParticles) + ")");
+    }
+}
+
+// All particles generated so far, hashed by cells of size dx: the nearest particle less than dx
+// away from a point is in the 3^Dim cells around it.
+template <int Dim>
+class PointHash {
+public:
+    static constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+    explicit PointHash(Real dx) : dx_(dx) {}
+
+    std::size_t size() const { return points_.size(); }
+    const Vec<Dim>& point(std::size_t i) const { return points_[i]; }
+
+    // Index and distance of the nearest stored point closer than dx (by more than the tolerance)
+    // to x; (none, ...) if there is none.
+    std::pair<std::size_t, Real> nearest(const Vec<Dim>& x) const
+    {
+        const Key k = key(x);
+        std::pair<std::size_t, Real> best{none, (1 - tol) * dx_};
+        std::array<long long, Dim> lo, hi;
+        for (int a = 0; a < Dim; ++a) {
+            lo[a] = k[a] - 1;
+            hi[a] = k[a] + 2;
+        }
+        forEachIndex<Dim>(lo, hi, [&](const Key& c) {
+            const auto it = head_.find(c);
+            if (it == head_.end()) return;
+            for (std::size_t j = it->second; j != none; j = next_[j]) {
+                const Real d = (points_[j] - x).norm();
+                if (d < best.second) best = {j, d};
+            }
+        });
+        return best;
+    }
+
+    void insert(const Vec<Dim>& x)
+    {
+        const std::size_t j = points_.size();
+        points_.push_back(x);
+        auto [it, inserted] = head_.emplace(key(x), j);
+        next_.push_back(inserted ? none : it->second);
+        it->second = j;
+    }
+
+private:
+    using Key = std::array<long long, Dim>;
+    struct KeyHash {
+        std::size_t operator()(const Key& k) const
+        {
+            std::size_t h = 1469598103934665603ull;
+            for (long long c : k) h = (h ^ std::hash<long long>{}(c)) * 1099511628211ull;
+            return h;
+        }
+    };
+    Key key(const Vec<Dim>& x) const
+    {
+        Key k;
+        for (int a = 0; a < Dim; ++a) k[a] = static_cast<long long>(std::floor(x[a] / dx_));
+        return k;
+    }
+
+    Real dx_;
+    std::vector<Vec<Dim>> points_;
+    std::vector<std::size_t> next_;
+    std::unordered_map<Key, std::size_t, KeyHash> head_;
+};
+
+// A face of a box: axis and side (0 = min, 1 = max).
+struct Face {
+    int axis;
+    int side;
+};
+
+// Face names valid in Dim dimensions, each with its (axis, side).
+template <int Dim>
+std::vector<std::pair<std::string, Face>> faceNames()
+{
+    static const std::vector<std::pair<std::string, Face>> all{
+        {"left", {0, 0}}, {"right", {0, 1}}, {"bottom", {1, 0}}, {"top", {1, 1}},
+        {"back", {2, 0}}, {"front", {2, 1}}, {"xMin", {0, 0}}, {"xMax", {0, 1}},
+        {"yMin", {1, 0}}, {"yMax", {1, 1}}, {"zMin", {2, 0}}, {"zMax", {2, 1}}};
+    std::vector<std::pair<std::string, Face>> out;
+    for (const auto& f : all) {
+        if (f.second.axis < Dim) out.push_back(f);
+    }
+    return out;
+}
+
+// A wall box as read: its inner faces, the layers, and which faces are closed.
+template <int Dim>
+struct WallBox {
+    const Dictionary* dict = nullptr;
+    Vec<Dim> lo, hi;           // inner faces
+    Vec<Dim> outerLo, outerHi; // the extent of the wall layers
+    int layers = 0;
+    std::array<long long, Dim> n{}; // lattice points across the inside
+    std::array<std::array<bool, 2>, Dim> closed{};
+
+    // Inside the wall layers: within the outer extent and outside the inner box.
+    bool inWallLayers(const Vec<Dim>& x, Real dx) const
+    {
+        bool inner = true;
+        for (int a = 0; a < Dim; ++a) {
+            if (!(x[a] > outerLo[a] + tol * dx && x[a] < outerHi[a] - tol * dx)) return false;
+            if (x[a] < lo[a] - tol * dx || x[a] > hi[a] + tol * dx) inner = false;
+        }
+        return !inner;
+    }
+};
+
+template <int Dim>
+WallBox<Dim> readWallBox(const Dictionary& d, Real dx)
+{
+    WallBox<Dim> box;
+    box.dict = &d;
+    std::tie(box.lo, box.hi) = readBounds<Dim>(d);
+    box.layers = d.get<int>("layers");
+    if (box.layers < 1) {
+        d.error("layers", "layers must be at least 1", "found " + std::to_string(box.layers));
+    }
+    for (auto& c : box.closed) c = {true, true};
+    const auto names = faceNames<Dim>();
+    std::vector<std::string> valid;
+    for (const auto& f : names) valid.push_back(f.first);
+    for (const std::string& w : d.getOrDefault<std::vector<std::string>>("open", {})) {
+        bool known = false;
+        for (const auto& f : names) {
+            if (f.first == w) {
+                box.closed[f.second.axis][f.second.side] = false;
+                known = true;
+            }
+        }
+        if (!known) {
+            std::string list = "valid in " + std::to_string(Dim) + "D:";
+            for (const auto& v : valid) list += " " + v;
+            d.error("open", "Unknown face '" + w + "'", list + didYouMean(w, valid));
+        }
+    }
+    for (int a = 0; a < Dim; ++a) {
+        const Real cells = (box.hi[a] - box.lo[a]) / dx;
+        box.n[a] = static_cast<long long>(std::llround(cells));
+        if (std::abs(cells - Real(box.n[a])) > tol * std::max<Real>(1, cells)) {
+            d.error("max", "The box is " + num(cells) + " dx wide along " + axisName(a)
+                               + ", not a whole number of particle spacings",
+                    "choose min, max and dx = " + num(dx)
+                        + " so that the wall layers line up with the fluid lattice");
+        }
+        box.outerLo[a] = box.lo[a] - (box.closed[a][0] ? box.layers * dx : 0.0);
+        box.outerHi[a] = box.hi[a] + (box.closed[a][1] ? box.layers * dx : 0.0);
+    }
+    d.checkUnknownKeys({});
+    return box;
+}
+
+// The particles of one set while they are generated.
+template <int Dim>
+struct Generated {
+    std::vector<Vec<Dim>> position;
+    std::vector<Vec<Dim>> velocity;
+};
+
+struct Region {
+    std::string kind; // "wall box", "fluid block", "fluid shape"
+    const Dictionary* dict;
+};
+
+template <int Dim>
+class Generator {
+public:
+    explicit Generator(Real dx) : dx_(dx), hash_(dx) {}
+
+    std::size_t addRegion(const std::string& kind, const Dictionary& d)
+    {
+        regions_.push_back({kind, &d});
+        return regions_.size() - 1;
+    }
+
+    // Adds a particle of region r unless it coincides with an earlier one of the same kind;
+    // throws if it is closer than dx to any other. Returns whether it was added.
+    bool add(const Vec<Dim>& x, const Vec<Dim>& v, std::size_t r, bool wall)
+    {
+        const auto [j, d] = hash_.nearest(x);
+        if (j != PointHash<Dim>::none) {
+            const bool otherWall = kind_[j];
+            if (d <= tol * dx_ && otherWall == wall) return false; // the same particle again
+            const Region& here = regions_[r];
+            const Region& there = regions_[owner_[j]];
+            const std::string which = r == owner_[j] ? "this " + here.kind : describe(there.kind, *there.dict);
+            regionError(*here.dict, "Particles closer than dx = " + num(dx_),
+                             "the " + std::string(wall ? "wall" : "fluid") + " particle at "
+                                 + vecStr<Dim>(x) + " of this " + here.kind + " and the "
+                                 + (otherWall ? "wall" : "fluid") + " particle at "
+                                 + vecStr<Dim>(hash_.point(j)) + " of " + which + " are "
+                                 + num(d / dx_) + " dx apart; regions must lie on one lattice "
+                                 "(corners, centres and wall faces a whole number of dx apart) "
+                                 "and must not overlap the wall layers");
+        }
+        hash_.insert(x);
+        kind_.push_back(wall);
+        owner_.push_back(r);
+        Generated<Dim>& g = wall ? wall_ : fluid_;
+        g.position.push_back(x);
+        g.velocity.push_back(v);
+        return true;
+    }
+
+    const Generated<Dim>& fluid() const { return fluid_; }
+    const Generated<Dim>& wall() const { return wall_; }
+
+private:
+    Real dx_;
+    PointHash<Dim> hash_;
+    std::vector<bool> kind_;         // per hashed particle: wall?
+    std::vector<std::size_t> owner_; // per hashed particle: region
+    std::vector<Region> regions_;
+    Generated<Dim> fluid_, wall_;
+};
+
+template <int Dim>
+void generateWallBox(const WallBox<Dim>& box, Real dx, std::size_t region, Generator<Dim>& gen)
+{
+    std::array<long long, Dim> lo, hi;
+    for (int a = 0; a < Dim; ++a) {
+        lo[a] = box.closed[a][0] ? -box.layers : 0;
+        hi[a] = box.n[a] + (box.closed[a][1] ? box.layers : 0);
+    }
+    checkCount<Dim>(*box.dict, lo, hi, dx);
+    forEachIndex<Dim>(lo, hi, [&](const std::array<long long, Dim>& i) {
+        bool inside = true;
+        Vec<Dim> x;
+        for (int a = 0; a < Dim; ++a) {
+            // Positions measured from the nearer face, so each layer is exactly (k + 1/2) dx out.
+            if (i[a] < 0) {
+                x[a] = box.lo[a] + (Real(i[a]) + 0.5) * dx;
+                inside = false;
+            } else if (i[a] >= box.n[a]) {
+                x[a] = box.hi[a] + (Real(i[a] - box.n[a]) + 0.5) * dx;
+                inside = false;
+            } else {
+                x[a] = box.lo[a] + (Real(i[a]) + 0.5) * dx;
+            }
+        }
+        if (!inside) gen.add(x, Vec<Dim>::Zero(), region, true);
+    });
+}
+
+// Adds a fluid particle after checking that it is not inside the layers of a wall box.
+template <int Dim>
+void addFluid(const Vec<Dim>& x, const Vec<Dim>& v, std::size_t region, const Dictionary& d,
+              const std::string& kind, const std::vector<WallBox<Dim>>& boxes, Real dx,
+              Generator<Dim>& gen)
+{
+    for (const WallBox<Dim>& box : boxes) {
+        if (box.inWallLayers(x, dx)) {
+            regionError(d, "The fluid particle at " + vecStr<Dim>(x) + " of this " + kind
+                            + " lies inside the wall layers of " + describe("wall box", *box.dict),
+                    "fluid must lie inside the box (between its min and max faces) or away "
+                    "from its walls");
+        }
+    }
+    gen.add(x, v, region, false);
+}
+
+} // namespace
+
+template <int Dim>
+void generateParticles(const Dictionary& particleDict, const Dictionary& physicalProperties,
+                       FluidSystem<Dim>& system)
+{
+    const Dictionary& pd = particleDict;
+
+    // ---- top level --------------------------------------------------------------------------
+    const int dimension = pd.get<int>("dimension");
+    if (dimension != Dim) {
+        pd.error("dimension", "dimension " + std::to_string(dimension) + " does not match the "
+                                  + std::to_string(Dim) + "D particle generator",
+                 "dimension must be 1, 2 or 3 and every vector of the file must have that many "
+                 "components");
+    }
+    const Real dx = pd.get<Real>("dx");
+    if (!(dx > 0)) pd.error("dx", "The particle spacing dx must be positive", "found " + num(dx));
+    const bool hasWalls = pd.found("walls");
+    const Dictionary& fluidDict = pd.subDict("fluid");
+    pd.checkUnknownKeys({});
+
+    // ---- material ---------------------------------------------------------------------------
+    const Real rho0 = physicalProperties.get<Real>("rho0");
+    if (!(rho0 > 0)) {
+        physicalProperties.error("rho0", "The reference density rho0 must be positive",
+                                 "found " + num(rho0));
+    }
+    const auto eos = EquationOfState::New(physicalProperties.subDict("equationOfState"), rho0);
+    const Real mass = rho0 * std::pow(dx, Dim);
+
+    // ---- fluid settings (checked before anything is generated) -------------------------------
+    const Vec<Dim> fluidVelocity = fluidDict.getOrDefault<Vec<Dim>>("velocity", Vec<Dim>::Zero());
+    const bool hydrostatic = fluidDict.getChoice("pressure", {"zero", "hydrostatic"}, "zero") == "hydrostatic";
+    Real freeSurface = 0;
+    const Real gNorm = system.gravity.norm();
+    if (hydrostatic) {
+        if (!(gNorm > 0)) {
+            fluidDict.error("pressure", "pressure hydrostatic needs gravity",
+                            "the gravity (constant/g) is zero; use pressure zero");
+        }
+        if (!fluidDict.found("freeSurface")) {
+            fluidDict.error("pressure", "pressure hydrostatic needs freeSurface",
+                            "give the height of the free surface along -g, e.g. freeSurface 1.0;");
+        }
+        freeSurface = fluidDict.get<Real>("freeSurface");
+    } else if (fluidDict.found("freeSurface")) {
+        fluidDict.error("freeSurface", "freeSurface is only used with pressure hydrostatic");
+    }
+    const bool hasBlocks = fluidDict.found("blocks");
+    const bool hasShapes = fluidDict.found("shapes");
+    fluidDict.checkUnknownKeys({});
+    if (!hasBlocks && !hasShapes) {
+        pd.error("fluid", "No fluid", "give fluid blocks ( { min (...); max (...); } ) and/or "
+                                        "shapes ( { type circle; centre (...); radius ...; } )");
+    }
+
+    Generator<Dim> gen(dx);
+
+    // ---- walls ------------------------------------------------------------------------------
+    std::vector<WallBox<Dim>> boxes;
+    if (hasWalls) {
+        for (const Dictionary* d : dictList(pd, "walls")) {
+            d->getChoice("type", {"box"});
+            boxes.push_back(readWallBox<Dim>(*d, dx));
+            generateWallBox<Dim>(boxes.back(), dx, gen.addRegion("wall box", *d), gen);
+        }
+    }
+
+    // ---- fluid blocks -----------------------------------------------------------------------
+    if (hasBlocks) {
+        for (const Dictionary* d : dictList(fluidDict, "blocks")) {
+            const auto [lo, hi] = readBounds<Dim>(*d);
+            const Vec<Dim> v = d->getOrDefault<Vec<Dim>>("velocity", fluidVelocity);
+            d->checkUnknownKeys({});
+            std::array<long long, Dim> first{}, last{};
+            for (int a = 0; a < Dim; ++a) last[a] = latticeCount(hi[a] - lo[a], dx);
+            for (int a = 0; a < Dim; ++a) {
+                if (last[a] == 0) {
+                    d->error("max", "The block holds no particle: it is " + num((hi[a] - lo[a]) / dx)
+                                        + " dx wide along " + axisName(a),
+                             "a block must be at least dx/2 wide in every direction");
+                }
+            }
+            checkCount<Dim>(*d, first, last, dx);
+            const std::size_t r = gen.addRegion("fluid block", *d);
+            forEachIndex<Dim>(first, last, [&](const std::array<long long, Dim>& i) {
+                Vec<Dim> x;
+                for (int a = 0; a < Dim; ++a) x[a] = lo[a] + (Real(i[a]) + 0.5) * dx;
+                addFluid<Dim>(x, v, r, *d, "fluid block", boxes, dx, gen);
+            });
+        }
+    }
+
+    // ---- fluid shapes -----------------------------------------------------------------------
+    if (hasShapes) {
+        for (const Dictionary* d : dictList(fluidDict, "shapes")) {
+            d->getChoice("type", {"circle", "sphere"});
+            const Vec<Dim> centre = d->get<Vec<Dim>>("centre");
+            const Real radius = d->get<Real>("radius");
+            if (!(radius > 0)) d->error("radius", "The radius must be positive", "found " + num(radius));
+            const Vec<Dim> v = d->getOrDefault<Vec<Dim>>("velocity", fluidVelocity);
+            d->checkUnknownKeys({});
+            const long long m = static_cast<long long>(std::ceil(radius / dx)) + 1;
+            std::array<long long, Dim> first, last;
+            for (int a = 0; a < Dim; ++a) {
+                first[a] = -m;
+                last[a] = m;
+            }
+            checkCount<Dim>(*d, first, last, dx);
+            const std::size_t r = gen.addRegion("fluid shape", *d);
+            bool any = false;
+            forEachIndex<Dim>(first, last, [&](const std::array<long long, Dim>& i) {
+                Vec<Dim> x;
+                for (int a = 0; a < Dim; ++a) x[a] = centre[a] + (Real(i[a]) + 0.5) * dx;
+                if ((x - centre).norm() > radius + tol * dx) return;
+                any = true;
+                addFluid<Dim>(x, v, r, *d, "fluid shape", boxes, dx, gen);
+            });
+            if (!any) {
+                d->error("radius", "The shape holds no particle: radius " + num(radius)
+                                       + " is too small for dx = " + num(dx),
+                         "a " + std::string(Dim == 1 ? "segment" : Dim == 2 ? "circle" : "sphere")
+                             + " needs a radius of at least " + num(0.5 * std::sqrt(Real(Dim)) * dx));
+            }
+        }
+    }
+
+    const Generated<Dim>& fluid = gen.fluid();
+    const Generated<Dim>& wall = gen.wall();
+    if (fluid.position.empty()) {
+        pd.error("fluid", "No fluid particles", "the lists fluid/blocks and fluid/shapes are empty");
+    }
+
+    // ---- fill the sets ----------------------------------------------------------------------
+    const Real p0 = eos->pressure(rho0);
+    const Vec<Dim> gHat = hydrostatic ? Vec<Dim>(system.gravity / gNorm) : Vec<Dim>::Zero();
+
+    system.fluid = ParticleSet<Dim>("fluid");
+    ParticleSet<Dim>& f = system.fluid;
+    f.resize(fluid.position.size());
+    for (std::size_t i = 0; i < f.size(); ++i) {
+        f.position[i] = fluid.position[i];
+        f.velocity[i] = fluid.velocity[i];
+        f.mass[i] = mass;
+        if (hydrostatic) {
+            const Real height = -fluid.position[i].dot(gHat);
+            const Real p = p0 + rho0 * gNorm * std::max<Real>(0, freeSurface - height);
+            const Real rho = eos->density(p);
+            if (!(rho > 0) || !std::isfinite(rho)) {
+                fluidDict.error("pressure", "The equation of state has no density for the "
+                                            "hydrostatic pressure " + num(p) + " at "
+                                                + vecStr<Dim>(fluid.position[i]));
+            }
+            f.pressure[i] = p;
+            f.density[i] = rho;
+        } else {
+            f.pressure[i] = p0;
+            f.density[i] = rho0;
+        }
+        f.volume[i] = mass / f.density[i];
+    }
+
+    system.wall = ParticleSet<Dim>("wall");
+    ParticleSet<Dim>& w = system.wall;
+    w.resize(wall.position.size());
+    for (std::size_t i = 0; i < w.size(); ++i) {
+        w.position[i] = wall.position[i];
+        w.velocity[i] = Vec<Dim>::Zero();
+        w.mass[i] = mass;
+        w.density[i] = rho0;
+        w.pressure[i] = p0;
+        w.volume[i] = mass / rho0;
+    }
+
+    system.dx = dx;
+    system.rho0 = rho0;
+}
+
+template SPH_EXPORT void generateParticles<1>(const Dictionary&, const Dictionary&, FluidSystem<1>&);
+template SPH_EXPORT void generateParticles<2>(const Dictionary&, const Dictionary&, FluidSystem<2>&);
+template SPH_EXPORT void generateParticles<3>(const Dictionary&, const Dictionary&, FluidSystem<3>&);
+
+} // namespace sph

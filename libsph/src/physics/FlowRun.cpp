@@ -1,0 +1,226 @@
+// The flow solvers' time loop (see FlowRun.hpp). Keywords: system/controlDict (TimeControl, and
+// functions { }), constant/g `value (0 -9.81);`, system/particleDict `dx`.
+#include "sph/physics/FlowRun.hpp"
+
+#include "sph/case/TimeControl.hpp"
+#include "sph/case/TimeName.hpp"
+#include "sph/core/Error.hpp"
+#include "sph/functionObjects/FunctionObject.hpp"
+#include "sph/io/ParticleIO.hpp"
+#include "sph/io/PvdSeries.hpp"
+#include "sph/physics/WcsphSolver.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+namespace sph {
+
+int caseDimensionOf(Case& c)
+{
+    const Dictionary& d = c.dict("system/particleDict");
+    const int dim = d.getOrDefault<int>("dimension", 2);
+    if (dim < 1 || dim > 3) d.error("dimension", "dimension must be 1, 2 or 3");
+    return dim;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string formatSeconds(double s)
+{
+    char buf[64];
+    if (s < 120) std::snprintf(buf, sizeof buf, "%.1f s", s);
+    else if (s < 7200) std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
+    else std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+    return buf;
+}
+
+template <int Dim>
+std::string describe(const ParticleSet<Dim>& set, std::size_t i)
+{
+    std::ostringstream ss;
+    ss.precision(6);
+    ss << set.name() << " particle " << set.id[i] << " at (";
+    for (int d = 0; d < Dim; ++d) ss << (d ? " " : "") << set.position[i][d];
+    ss << ")";
+    return ss.str();
+}
+
+// The first guard the state violates, or nothing.
+template <int Dim>
+std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphSettings& st)
+{
+    const auto& f = s.fluid;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+        const bool finite = f.position[i].allFinite() && f.velocity[i].allFinite() && std::isfinite(f.density[i]);
+        if (!finite) {
+            return "non-finite state (position, velocity or density is NaN or Inf) of " + describe(f, i);
+        }
+        const Real r = f.density[i] / s.rho0;
+        if (r < st.densityMin || r > st.densityMax) {
+            std::ostringstream ss;
+            ss << "density " << f.density[i] << " (" << r << " rho0) outside the guard band (" << st.densityMin
+               << " " << st.densityMax << ") of " << describe(f, i);
+            return ss.str();
+        }
+        if (st.hasDomain) {
+            for (int d = 0; d < Dim; ++d) {
+                if (f.position[i][d] < st.domainMin[std::size_t(d)] || f.position[i][d] > st.domainMax[std::size_t(d)]) {
+                    return "particle left the domain (system/sphSolution guards/domain): " + describe(f, i);
+                }
+            }
+        }
+    }
+    return std::nullopt;
+}
+
+template <int Dim>
+Vec<Dim> readGravity(Case& c)
+{
+    if (!c.has("constant/g")) return Vec<Dim>::Zero();
+    const Dictionary& g = c.dict("constant/g");
+    const auto v = g.get<std::vector<Real>>("value");
+    if (v.size() != std::size_t(Dim)) {
+        g.error("value", "Gravity must have " + std::to_string(Dim) + " components in a "
+                             + std::to_string(Dim) + "D case");
+    }
+    g.checkUnknownKeys({"dimensions"});
+    Vec<Dim> out;
+    for (int d = 0; d < Dim; ++d) out[d] = v[std::size_t(d)];
+    return out;
+}
+
+} // namespace
+
+template <int Dim>
+RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFactory<Dim>& surfaceForce)
+{
+    TimeControl time(c);
+    FluidSystem<Dim> s;
+    s.dx = c.dict("system/particleDict").get<Real>("dx");
+    s.gravity = readGravity<Dim>(c);
+
+    // Initial state: the start time directory, or the latest one for a restart.
+    const std::string startDir = time.startDirectory(c, "fluid.vtp");
+    s.time = readVtp(c.path(startDir + "/fluid.vtp"), s.fluid);
+    if (c.has(startDir + "/wall.vtp")) readVtp(c.path(startDir + "/wall.vtp"), s.wall);
+    const bool restart = time.restartRequested() && std::abs(s.time - time.startTime()) > 1e-12;
+    if (s.fluid.size() == 0) throw Error(startDir + "/fluid.vtp holds no particles");
+
+    WcsphSolver<Dim> solver(c, s);
+    std::unique_ptr<SurfaceForce<Dim>> surface;
+    if (surfaceForce) surface = surfaceForce(c, s);
+    if (surface) solver.setSurfaceForce(surface.get());
+    solver.initialise(restart && s.fluid.hasVector("acceleration") && s.fluid.hasScalar("densityRate"));
+
+    FunctionObjectContext ctx;
+    ctx.caseRoot = c.root();
+    ctx.startTime = s.time;
+    ctx.startTimeName = time.timeName(s.time);
+    ctx.restart = restart;
+    ctx.dimension = Dim;
+    std::vector<std::unique_ptr<FunctionObject>> functions;
+    if (const Dictionary* fd = c.controlDict().findSubDict("functions")) functions = FunctionObject::New(*fd, ctx);
+
+    // Every keyword of the files the solver owns must have been read by now.
+    c.controlDict().checkUnknownKeys({"application", "libs", "functions"});
+    c.dict("system/sphSchemes").checkUnknownKeys({});
+    c.dict("constant/physicalProperties").checkUnknownKeys({});
+    if (c.has("system/sphSolution")) c.dict("system/sphSolution").checkUnknownKeys({});
+
+    PvdSeries fluidPvd(c.root(), "fluid"), wallPvd(c.root(), "wall");
+    fluidPvd.load();
+    wallPvd.load();
+    fluidPvd.truncateAfter(s.time);
+    wallPvd.truncateAfter(s.time);
+    auto writeState = [&](FluidSystem<Dim>& w) {
+        const std::string name = time.timeName(w.time);
+        writeVtp(c.path(name + "/fluid.vtp"), w.fluid, w.time);
+        fluidPvd.add(w.time, name + "/fluid.vtp");
+        if (w.wall.size() > 0) {
+            writeVtp(c.path(name + "/wall.vtp"), w.wall, w.time);
+            wallPvd.add(w.time, name + "/wall.vtp");
+        }
+    };
+
+    const std::size_t nParticles = s.fluid.size() + s.wall.size();
+    std::cout << application << ": " << Dim << "D, " << s.fluid.size() << " fluid + " << s.wall.size()
+              << " wall particles, dx " << s.dx << ", h " << solver.h() << " (" << solver.kernel().support()
+              << "h support)\n"
+              << "  kernel " << c.dict("system/sphSchemes").subDict("kernel").get<std::string>("type")
+              << ", correction " << solver.correction().type() << ", c0 " << solver.eos().c0() << " m/s"
+              << (restart ? ", restart" : "") << " from time " << startDir << "\n";
+    for (auto& fo : functions) fo->execute(s);
+
+    RunSummary summary;
+    const auto start = Clock::now();
+    const Real t0 = s.time;
+    const Real logInterval = (time.endTime() - time.startTime()) / 100.0;
+    Real nextLog = t0;
+    FluidSystem<Dim> lastGood;
+    while (s.time < time.endTime() - 1e-12 * time.writeInterval()) {
+        StepReport rep = solver.stableStep();
+        Real target = 0.0;
+        bool landed = false;
+        const Real dtStable = rep.dt;
+        rep.dt = time.clip(s.time, rep.dt, target, landed);
+        if (dtStable < solver.settings().minDeltaT) {
+            writeState(s);
+            std::ostringstream ss;
+            ss << "Stability guard at time " << s.time << ": time step " << dtStable << " (" << rep.limit
+               << " limit) below minDeltaT " << solver.settings().minDeltaT
+               << " (system/sphSolution guards); state written to " << time.timeName(s.time) << "/";
+            throw Error(ss.str());
+        }
+        lastGood.fluid = s.fluid;
+        lastGood.time = s.time;
+        solver.step(rep.dt);
+        if (landed) s.time = target; // output times come from the write index, not the sum of steps
+        ++summary.steps;
+        summary.interactions += Real(solver.pairs());
+        if (auto bad = violatedGuard(s, solver.settings())) {
+            const Real failed = s.time;
+            s.fluid = lastGood.fluid;
+            s.time = lastGood.time;
+            writeState(s);
+            std::ostringstream ss;
+            ss << "Stability guard in the step from time " << lastGood.time << " to " << failed << ": " << *bad
+               << ". The last good state (time " << lastGood.time << ") is in " << time.timeName(lastGood.time)
+               << "/ and " << fluidPvd.path().filename().string();
+            throw Error(ss.str());
+        }
+        for (auto& fo : functions) fo->execute(s);
+        if (landed) writeState(s); // an output time, or the end time
+        if (s.time >= nextLog || landed) {
+            const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+            const double remaining = elapsed * (time.endTime() - s.time) / std::max(s.time - t0, 1e-300);
+            std::printf("Time = %-10.6g dt = %.4g (%s%s)  step %lld  %zu particles  elapsed %s  remaining %s\n",
+                        s.time, rep.dt, rep.limit.c_str(), landed ? ", output" : "", static_cast<long long>(s.step),
+                        nParticles, formatSeconds(elapsed).c_str(), formatSeconds(remaining).c_str());
+            std::fflush(stdout);
+            while (nextLog <= s.time) nextLog += logInterval;
+        }
+    }
+    summary.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
+    summary.particleSteps = Real(nParticles) * Real(summary.steps);
+    std::printf("End: %lld steps in %s: %.3g particle-steps/s, %.3g interactions/s; fallbacks at the end: %d\n",
+                static_cast<long long>(summary.steps), formatSeconds(summary.wallSeconds).c_str(),
+                summary.particleSteps / std::max(summary.wallSeconds, 1e-300),
+                summary.interactions / std::max(summary.wallSeconds, 1e-300), [&] {
+                    int n = 0;
+                    for (int l : s.fluid.integer("fallbackLevel")) n += l > 0;
+                    return n;
+                }());
+    return summary;
+}
+
+template SPH_EXPORT RunSummary runFlow<1>(Case&, const std::string&, const SurfaceForceFactory<1>&);
+template SPH_EXPORT RunSummary runFlow<2>(Case&, const std::string&, const SurfaceForceFactory<2>&);
+template SPH_EXPORT RunSummary runFlow<3>(Case&, const std::string&, const SurfaceForceFactory<3>&);
+
+} // namespace sph

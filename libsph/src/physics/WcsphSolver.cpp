@@ -1,0 +1,517 @@
+// Weakly compressible SPH solver core (see WcsphSolver.hpp for the equations and choices).
+// Keywords: constant/physicalProperties rho0, mu, equationOfState {...};
+// system/sphSchemes kernel {...}, correction {...}, densityDiffusion { type deltaSPH |
+// molteniColagrossi | none; delta 0.1; }, artificialViscosity { alpha 0.02; }, pressureGradient
+// symmetric | corrected; system/sphSolution timeStep { cfl maxDeltaT viscousNumber forceNumber },
+// guards { minDeltaT density (min max) domain { min (...); max (...); } }.
+#include "sph/physics/WcsphSolver.hpp"
+
+#include "sph/core/Error.hpp"
+#include "sph/physics/SurfaceForce.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <type_traits>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace sph {
+
+namespace {
+
+constexpr Index parallelThreshold = 2048;
+
+void readSettings(Case& c, WcsphSettings& st, Real& rho0, Real& mu)
+{
+    const Dictionary& props = c.dict("constant/physicalProperties");
+    rho0 = props.get<Real>("rho0");
+    mu = props.getOrDefault<Real>("mu", 0.0);
+    if (!(rho0 > 0)) props.error("rho0", "rho0 must be positive");
+    if (mu < 0) props.error("mu", "mu must not be negative");
+
+    const Dictionary& schemes = c.dict("system/sphSchemes");
+    if (const Dictionary* d = schemes.findSubDict("densityDiffusion")) {
+        const std::string type = d->getChoice("type", {"none", "deltaSPH", "molteniColagrossi"});
+        st.diffusion = type == "none" ? WcsphSettings::Diffusion::None
+                       : type == "deltaSPH" ? WcsphSettings::Diffusion::DeltaSph
+                                            : WcsphSettings::Diffusion::MolteniColagrossi;
+        st.delta = d->getOrDefault<Real>("delta", 0.1);
+        if (st.delta < 0) d->error("delta", "delta must not be negative");
+        d->checkUnknownKeys();
+    }
+    if (const Dictionary* d = schemes.findSubDict("artificialViscosity")) {
+        st.alpha = d->get<Real>("alpha");
+        if (st.alpha < 0) d->error("alpha", "alpha must not be negative");
+        d->checkUnknownKeys({});
+    }
+    st.correctedPressureGradient =
+        schemes.getChoice("pressureGradient", {"symmetric", "corrected"}, "symmetric") == "corrected";
+
+    if (!c.has("system/sphSolution")) return;
+    const Dictionary& sol = c.dict("system/sphSolution");
+    if (const Dictionary* d = sol.findSubDict("timeStep")) {
+        st.cfl = d->getOrDefault<Real>("cfl", st.cfl);
+        st.viscousNumber = d->getOrDefault<Real>("viscousNumber", st.viscousNumber);
+        st.forceNumber = d->getOrDefault<Real>("forceNumber", st.forceNumber);
+        st.maxDeltaT = d->getOrDefault<Real>("maxDeltaT", st.maxDeltaT);
+        if (!(st.cfl > 0)) d->error("cfl", "cfl must be positive");
+        if (!(st.maxDeltaT > 0)) d->error("maxDeltaT", "maxDeltaT must be positive");
+        d->checkUnknownKeys({});
+    }
+    if (const Dictionary* d = sol.findSubDict("guards")) {
+        st.minDeltaT = d->getOrDefault<Real>("minDeltaT", st.minDeltaT);
+        if (d->found("density")) {
+            const auto band = d->get<std::vector<Real>>("density");
+            if (band.size() != 2 || !(band[0] < 1.0 && band[1] > 1.0)) {
+                d->error("density", "density must be (min max) with min < 1 < max (relative to rho0)");
+            }
+            st.densityMin = band[0];
+            st.densityMax = band[1];
+        }
+        if (const Dictionary* dom = d->findSubDict("domain")) {
+            st.hasDomain = true;
+            st.domainMin = dom->get<std::vector<Real>>("min");
+            st.domainMax = dom->get<std::vector<Real>>("max");
+            dom->checkUnknownKeys({});
+        }
+        d->checkUnknownKeys({});
+    }
+}
+
+template <class F>
+void dispatchBool(bool b, F&& f)
+{
+    if (b) f(std::true_type{});
+    else f(std::false_type{});
+}
+
+} // namespace
+
+template <int Dim>
+WcsphSolver<Dim>::WcsphSolver(Case& c, FluidSystem<Dim>& system) : s_(system)
+{
+    readSettings(c, settings_, settings_.rho0, settings_.mu);
+    s_.rho0 = settings_.rho0;
+    const Dictionary& props = c.dict("constant/physicalProperties");
+    eos_ = EquationOfState::New(props.subDict("equationOfState"), settings_.rho0);
+    const Dictionary& schemes = c.dict("system/sphSchemes");
+    kernel_ = Kernel::New(schemes.subDict("kernel"), Dim);
+    correction_ = Correction::New(schemes.subDict("correction"));
+    if (settings_.hasDomain && (settings_.domainMin.size() != Dim || settings_.domainMax.size() != Dim)) {
+        throw Error("system/sphSolution guards/domain: min and max need " + std::to_string(Dim) + " components");
+    }
+    if (!(s_.dx > 0)) throw Error("The particle spacing dx is not set (system/particleDict dx)");
+    h_ = kernel_->hOverDx() * s_.dx;
+    radius_ = kernel_->radius(h_);
+    s_.fluid.h.assign(s_.fluid.size(), h_);
+    s_.wall.h.assign(s_.wall.size(), h_);
+}
+
+template <int Dim>
+WcsphSolver<Dim>::~WcsphSolver() = default;
+
+template <int Dim>
+void WcsphSolver<Dim>::initialise(bool ratesFromState)
+{
+    if (!s_.wall.position.empty()) sortByCell(s_.wall, radius_);
+    // A restart reads the rates of the step that wrote the state; a new run computes them.
+    auto& a = s_.fluid.vector("acceleration");
+    auto& drho = s_.fluid.scalar("densityRate");
+    s_.fluid.integer("fallbackLevel");
+    (void)a;
+    (void)drho;
+    if (!ratesFromState) evaluateRates();
+    else eos_->pressures(s_.fluid.size(), s_.fluid.density.data(), s_.fluid.pressure.data());
+}
+
+template <int Dim>
+StepReport WcsphSolver<Dim>::stableStep() const
+{
+    const auto& v = s_.fluid.velocity;
+    const auto& a = s_.fluid.vector("acceleration");
+    Real vmax2 = 0.0, amax2 = 0.0;
+    const Index nf = Index(v.size());
+#pragma omp parallel for reduction(max : vmax2, amax2) schedule(static) if (nf >= parallelThreshold)
+    for (Index i = 0; i < nf; ++i) {
+        vmax2 = std::max(vmax2, v[std::size_t(i)].squaredNorm());
+        amax2 = std::max(amax2, a[std::size_t(i)].squaredNorm());
+    }
+    StepReport r{settings_.cfl * h_ / (eos_->c0() + std::sqrt(vmax2)), "cfl"};
+    const Real nu = settings_.mu / settings_.rho0;
+    if (nu > 0) {
+        const Real dv = settings_.viscousNumber * h_ * h_ / nu;
+        if (dv < r.dt) r = {dv, "viscous"};
+    }
+    if (amax2 > 0) {
+        const Real df = settings_.forceNumber * std::sqrt(h_ / std::sqrt(amax2));
+        if (df < r.dt) r = {df, "force"};
+    }
+    if (surface_) {
+        const Real dc = surface_->stableStep(settings_.rho0, h_);
+        if (dc < r.dt) r = {dc, "capillary"};
+    }
+    if (settings_.maxDeltaT < r.dt) r = {settings_.maxDeltaT, "maxDeltaT"};
+    return r;
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::step(Real dt)
+{
+    // Drift-kick-drift (position Verlet) with the density staggered as in Zhang, Rezavand & Hu
+    // (2020): one neighbour search per step, the momentum pass at the mid-point configuration
+    // with the mid-point density, then the continuity pass with the new velocity.
+    auto& f = s_.fluid;
+    auto& drho = f.scalar("densityRate");
+    const Index nf = Index(f.size());
+    const Real half = 0.5 * dt;
+#pragma omp parallel for schedule(static) if (nf >= parallelThreshold)
+    for (Index i = 0; i < nf; ++i) {
+        const std::size_t k = std::size_t(i);
+        f.position[k] += half * f.velocity[k];
+        f.density[k] += half * drho[k];
+    }
+    prepare();
+    momentum();
+    auto& a = f.vector("acceleration");
+#pragma omp parallel for schedule(static) if (nf >= parallelThreshold)
+    for (Index i = 0; i < nf; ++i) f.velocity[std::size_t(i)] += dt * a[std::size_t(i)];
+    std::copy(f.velocity.begin(), f.velocity.end(), v_.begin());
+    continuity();
+#pragma omp parallel for schedule(static) if (nf >= parallelThreshold)
+    for (Index i = 0; i < nf; ++i) {
+        const std::size_t k = std::size_t(i);
+        f.density[k] += half * drho[k];
+        f.position[k] += half * f.velocity[k];
+    }
+    eos_->pressures(f.size(), f.density.data(), f.pressure.data());
+    s_.time += dt;
+    s_.dt = dt;
+    ++s_.step;
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::evaluateRates()
+{
+    prepare();
+    momentum();
+    continuity();
+    eos_->pressures(s_.fluid.size(), s_.fluid.density.data(), s_.fluid.pressure.data());
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::prepare()
+{
+    auto& f = s_.fluid;
+    auto& w = s_.wall;
+    const std::size_t nf = f.size(), nw = w.size(), n = nf + nw;
+
+    // Neighbours: fluid targets against fluid and wall sources; wall targets (for the wall
+    // pressure) against the same grid, keeping fluid sources only.
+    sortByCell(f, radius_);
+    x_.resize(n);
+    std::copy(f.position.begin(), f.position.end(), x_.begin());
+    std::copy(w.position.begin(), w.position.end(), x_.begin() + Index(nf));
+    grid_.build(x_, radius_);
+    findNeighbours(grid_, x_, f.position, radius_, fluidList_);
+    if (nw > 0) findNeighbours(grid_, x_, w.position, radius_, wallList_);
+
+    eos_->pressures(nf, f.density.data(), f.pressure.data());
+    rho_.resize(n);
+    p_.resize(n);
+    m_.resize(n);
+    v_.resize(n);
+    std::copy(f.density.begin(), f.density.end(), rho_.begin());
+    std::copy(f.pressure.begin(), f.pressure.end(), p_.begin());
+    std::copy(f.mass.begin(), f.mass.end(), m_.begin());
+    std::copy(f.velocity.begin(), f.velocity.end(), v_.begin());
+    if (nw > 0) wallPressure();
+
+    buildPairs();
+    auto& level = f.integer("fallbackLevel");
+    corrected_ = correction_->usesMatrices();
+    if (corrected_) {
+        correction_->compute(pairs_, weights_);
+        std::copy(weights_.level.begin(), weights_.level.end(), level.begin());
+    } else {
+        std::fill(level.begin(), level.end(), 0);
+    }
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::momentum()
+{
+    const bool gradient = settings_.diffusion == WcsphSettings::Diffusion::DeltaSph && settings_.delta > 0;
+    const bool gravity = s_.gravity.squaredNorm() > 0;
+    const bool walls = s_.wall.size() > 0;
+    dispatchBool(settings_.alpha > 0, [&](auto A) {
+        dispatchBool(settings_.mu > 0, [&](auto L) {
+            dispatchBool(walls, [&](auto Wl) {
+                dispatchBool(gravity, [&](auto G) {
+                    dispatchBool(corrected_, [&](auto C) {
+                        dispatchBool(gradient, [&](auto D) {
+                            momentumPass<decltype(A)::value, decltype(L)::value, decltype(Wl)::value,
+                                         decltype(G)::value, decltype(C)::value, decltype(D)::value>();
+                        });
+                    });
+                });
+            });
+        });
+    });
+    if (surface_) {
+        surface_->addAcceleration(s_, pairs_, corrected_ ? &weights_ : nullptr, s_.fluid.vector("acceleration"));
+    }
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::continuity()
+{
+    const bool diffusion = settings_.diffusion != WcsphSettings::Diffusion::None && settings_.delta > 0;
+    const bool walls = s_.wall.size() > 0;
+    dispatchBool(diffusion, [&](auto D) {
+        dispatchBool(walls, [&](auto Wl) {
+            dispatchBool(corrected_, [&](auto C) {
+                continuityPass<decltype(D)::value, decltype(Wl)::value, decltype(C)::value>();
+            });
+        });
+    });
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::wallPressure()
+{
+    // Adami, Hu & Adams (2012) eq. 27 with fixed walls (a_w = 0):
+    //   p_w = (sum_f p_f W_wf + g . sum_f rho_f (x_w - x_f) W_wf) / sum_f W_wf,
+    // rho_w from the inverse equation of state; no-slip velocity -sum_f v_f W_wf / sum_f W_wf.
+    auto& f = s_.fluid;
+    auto& w = s_.wall;
+    const std::size_t nf = f.size(), nw = w.size();
+    const std::size_t np = wallList_.pairs();
+    r_.resize(np);
+    hPair_.assign(np, h_);
+    dWdr_.resize(np); // holds W here
+    const Index nwi = Index(nw);
+#pragma omp parallel for schedule(static) if (nwi >= parallelThreshold)
+    for (Index i = 0; i < nwi; ++i) {
+        const Vec<Dim> xw = w.position[std::size_t(i)];
+        for (Index k = wallList_.offsets[std::size_t(i)]; k < wallList_.offsets[std::size_t(i) + 1]; ++k) {
+            const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
+            // Wall sources get a distance beyond the support so that their weight is zero.
+            r_[std::size_t(k)] = j < nf ? (xw - x_[j]).norm() : 2.0 * radius_;
+        }
+    }
+    kernel_->evaluate(np, r_.data(), hPair_.data(), dWdr_.data(), nullptr);
+    const Vec<Dim> g = s_.gravity;
+#pragma omp parallel for schedule(static) if (nwi >= parallelThreshold)
+    for (Index i = 0; i < nwi; ++i) {
+        const std::size_t iw = std::size_t(i);
+        const Vec<Dim> xw = w.position[iw];
+        Real sumW = 0.0, sumP = 0.0;
+        Vec<Dim> sumRhoX = Vec<Dim>::Zero(), sumV = Vec<Dim>::Zero();
+        for (Index k = wallList_.offsets[iw]; k < wallList_.offsets[iw + 1]; ++k) {
+            const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
+            if (j >= nf) continue;
+            const Real W = dWdr_[std::size_t(k)];
+            sumW += W;
+            sumP += p_[j] * W;
+            sumRhoX += (rho_[j] * W) * (xw - x_[j]);
+            sumV += W * v_[j];
+        }
+        Real pw = 0.0;
+        Vec<Dim> vw = Vec<Dim>::Zero();
+        if (sumW > 0) {
+            pw = (sumP + g.dot(sumRhoX)) / sumW;
+            vw = -sumV / sumW;
+        }
+        // Walls push but do not pull: a negative extrapolated pressure (a splash leaving the
+        // wall) is set to the background pressure, which avoids fluid sticking to walls.
+        pw = std::max(pw, eos_->backgroundPressure());
+        const Real rw = eos_->density(pw);
+        w.pressure[iw] = pw;
+        w.density[iw] = rw;
+        w.velocity[iw] = vw;
+        rho_[nf + iw] = rw;
+        p_[nf + iw] = pw;
+        m_[nf + iw] = w.mass[iw];
+        v_[nf + iw] = Vec<Dim>::Zero(); // walls are fixed: continuity sees their true velocity
+    }
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::buildPairs()
+{
+    const auto& f = s_.fluid;
+    const std::size_t nf = f.size();
+    const std::size_t np = fluidList_.pairs();
+    pairs_.list = &fluidList_;
+    pairs_.x.assign(f.position.begin(), f.position.end());
+    pairs_.h.assign(nf, h_);
+    pairs_.self.resize(nf);
+    pairs_.dx.resize(np);
+    pairs_.W.resize(np);
+    pairs_.V.resize(np);
+    pairs_.gradW.resize(np);
+    r_.resize(np);
+    hPair_.assign(np, h_);
+    dWdr_.resize(np);
+    const Index nfi = Index(nf);
+#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
+    for (Index i = 0; i < nfi; ++i) {
+        const std::size_t ii = std::size_t(i);
+        const Vec<Dim> xi = x_[ii];
+        pairs_.self[ii] = -1;
+        for (Index k = fluidList_.offsets[ii]; k < fluidList_.offsets[ii + 1]; ++k) {
+            const std::size_t kk = std::size_t(k);
+            const std::size_t j = std::size_t(fluidList_.neighbours[kk]);
+            const Vec<Dim> d = x_[j] - xi;
+            pairs_.dx[kk] = d;
+            pairs_.V[kk] = m_[j] / rho_[j];
+            r_[kk] = d.norm();
+            if (j == ii) pairs_.self[ii] = k;
+        }
+    }
+    // Kernel values in one batched call per thread block.
+#pragma omp parallel if (Index(np) >= parallelThreshold)
+    {
+        std::size_t first = 0, count = np;
+#ifdef _OPENMP
+        const std::size_t threads = std::size_t(omp_get_num_threads());
+        const std::size_t t = std::size_t(omp_get_thread_num());
+        first = np * t / threads;
+        count = np * (t + 1) / threads - first;
+#endif
+        kernel_->evaluate(count, r_.data() + first, hPair_.data() + first, pairs_.W.data() + first,
+                          dWdr_.data() + first);
+    }
+    const Index npi = Index(np);
+#pragma omp parallel for schedule(static) if (npi >= parallelThreshold)
+    for (Index k = 0; k < npi; ++k) {
+        const std::size_t kk = std::size_t(k);
+        const Real r = r_[kk];
+        // grad_i W_ij = W'(r) (x_i - x_j) / r = -W'(r) d_ij / r
+        pairs_.gradW[kk] = r > 0 ? Vec<Dim>((-dWdr_[kk] / r) * pairs_.dx[kk]) : Vec<Dim>::Zero();
+    }
+}
+
+// The gradient weight of pair k: the correction's b_k, or plain SPH V_j grad_i W_ij.
+template <int Dim>
+template <bool Corrected>
+inline Vec<Dim> WcsphSolver<Dim>::gradientWeight(std::size_t k) const
+{
+    if constexpr (Corrected) return weights_.b[k];
+    else return pairs_.V[k] * pairs_.gradW[k];
+}
+
+template <int Dim>
+template <bool Artificial, bool Laminar, bool Walls, bool Gravity, bool Corrected, bool DensityGradient>
+void WcsphSolver<Dim>::momentumPass()
+{
+    auto& f = s_.fluid;
+    auto& acc = f.vector("acceleration");
+    const std::size_t nf = f.size();
+    const Index nfi = Index(nf);
+    const auto& list = fluidList_;
+    const auto& dx = pairs_.dx;
+    const auto& gradW = pairs_.gradW;
+    const auto& wallVisc = s_.wall.velocity;
+    const Real h = h_, eta2 = 0.01 * h_ * h_;
+    const Real c0 = eos_->c0();
+    const Real twoMu = 2.0 * settings_.mu;
+    const Real alpha = settings_.alpha;
+    const Vec<Dim> g = s_.gravity;
+    const bool correctedP = settings_.correctedPressureGradient && Corrected;
+    if constexpr (DensityGradient) gradRho_.resize(nf);
+
+#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
+    for (Index i = 0; i < nfi; ++i) {
+        const std::size_t ii = std::size_t(i);
+        const Real rhoi = rho_[ii], pi = p_[ii];
+        const Real pOverRho2 = pi / (rhoi * rhoi);
+        const Vec<Dim> vi = v_[ii];
+        Vec<Dim> a = Vec<Dim>::Zero(), gradP = Vec<Dim>::Zero(), gradRho = Vec<Dim>::Zero();
+        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+            const std::size_t kk = std::size_t(k);
+            const std::size_t j = std::size_t(list.neighbours[kk]);
+            if (j == ii) continue;
+            const Vec<Dim> gw = gradW[kk];
+            const Real rhoj = rho_[j], mj = m_[j];
+            // delta-SPH's renormalised density gradient, sum_j B_ij (rho_j - rho_i).
+            if constexpr (DensityGradient) gradRho += (rhoj - rhoi) * gradientWeight<Corrected>(kk);
+            if (correctedP) gradP += (p_[j] - pi) * weights_.b[kk];
+            else a -= (mj * (pOverRho2 + p_[j] / (rhoj * rhoj))) * gw;
+            if constexpr (Artificial || Laminar) {
+                const Vec<Dim> d = dx[kk]; // x_j - x_i
+                Vec<Dim> vj = v_[j];
+                if constexpr (Walls) {
+                    if (j >= nf) vj = wallVisc[j - nf];
+                }
+                const Vec<Dim> vij = vi - vj;
+                const Real r2 = d.squaredNorm();
+                const Real xv = -vij.dot(d); // x_ij . v_ij
+                if constexpr (Artificial) {
+                    if (xv < 0) { // Monaghan (1992), approaching pairs only
+                        const Real muij = h * xv / (r2 + eta2);
+                        const Real piij = -alpha * c0 * muij / (0.5 * (rhoi + rhoj));
+                        a -= (mj * piij) * gw;
+                    }
+                }
+                if constexpr (Laminar) {
+                    // Morris et al. (1997): sum_j m_j (mu_i + mu_j)/(rho_i rho_j) x_ij.gradW/(r^2 + eta^2) v_ij
+                    a += (mj * twoMu / (rhoi * rhoj) * (-d.dot(gw)) / (r2 + eta2)) * vij;
+                }
+            }
+        }
+        if (correctedP) a -= gradP / rhoi;
+        if constexpr (Gravity) a += g;
+        acc[ii] = a;
+        if constexpr (DensityGradient) gradRho_[ii] = gradRho;
+    }
+}
+
+template <int Dim>
+template <bool Diffusion, bool Walls, bool Corrected>
+void WcsphSolver<Dim>::continuityPass()
+{
+    auto& f = s_.fluid;
+    auto& drhoOut = f.scalar("densityRate");
+    const std::size_t nf = f.size();
+    const Index nfi = Index(nf);
+    const auto& list = fluidList_;
+    const auto& dx = pairs_.dx;
+    const auto& gradW = pairs_.gradW;
+    const auto& V = pairs_.V;
+    const Real eta2 = 0.01 * h_ * h_;
+    const Real diffusionCoefficient = settings_.delta * h_ * eos_->c0();
+    const bool deltaSph = settings_.diffusion == WcsphSettings::Diffusion::DeltaSph;
+
+#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
+    for (Index i = 0; i < nfi; ++i) {
+        const std::size_t ii = std::size_t(i);
+        const Real rhoi = rho_[ii];
+        const Vec<Dim> vi = v_[ii];
+        Real divV = 0.0, diffusion = 0.0;
+        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+            const std::size_t kk = std::size_t(k);
+            const std::size_t j = std::size_t(list.neighbours[kk]);
+            if (j == ii) continue;
+            divV += gradientWeight<Corrected>(kk).dot(v_[j] - vi);
+            if constexpr (Diffusion) {
+                if (!Walls || j < nf) { // density diffusion between fluid particles only
+                    const Vec<Dim> d = dx[kk];
+                    Vec<Dim> psi = (2.0 * (rho_[j] - rhoi) / (d.squaredNorm() + eta2)) * d;
+                    if (deltaSph) psi -= gradRho_[ii] + gradRho_[j];
+                    diffusion += V[kk] * psi.dot(gradW[kk]);
+                }
+            }
+        }
+        drhoOut[ii] = -rhoi * divV + (Diffusion ? diffusionCoefficient * diffusion : 0.0);
+    }
+}
+
+template class WcsphSolver<1>;
+template class WcsphSolver<2>;
+template class WcsphSolver<3>;
+
+} // namespace sph

@@ -1,0 +1,45 @@
+# Regression tests: the numbers the project promises (methods.md §3), checked on fresh runs, and
+# the errors a user gets for bad input (file, line, valid choices, nearest match).
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(expect ${PROJECT_SOURCE_DIR}/test/expectError.sh)
+set(cases ${CMAKE_CURRENT_SOURCE_DIR}/cases)
+
+# The paper's 1D tests: dfpm and kgfDsph exact to rounding in all 8 setups, SPH not even C0 at
+# the boundary, non-cut FPM/KGF exact away from the jump (checkConsistency1D.py lists them all).
+add_test(NAME regression.consistencyTest.discontinuous1D
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/checkConsistency1D.py
+                 --app $<TARGET_FILE:consistencyTest>
+                 --case ${PROJECT_SOURCE_DIR}/tutorials/consistencyTest/discontinuous1D
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/consistencyTest.discontinuous1D)
+set_tests_properties(regression.consistencyTest.discontinuous1D PROPERTIES LABELS regression TIMEOUT 120)
+
+# Bad input fails before anything is written, naming the file, the line and the valid choices.
+add_test(NAME regression.consistencyTest.unknownDistributionType
+         COMMAND ${expect} "Unknown type 'unifrom' in system/consistencyDict line 4, entry 'distributions/uniform/type'; valid: uniform geometric jittered; did you mean 'uniform'"
+                 $<TARGET_FILE:consistencyTest> -case ${cases}/unknownDistributionType)
+add_test(NAME regression.consistencyTest.unknownMethod
+         COMMAND ${expect} "Unknown correction 'fmp' in system/consistencyDict line 12, entry 'methods/fmp/type'; valid: .*fpm.*did you mean 'fpm'"
+                 $<TARGET_FILE:consistencyTest> -case ${cases}/unknownMethod)
+add_test(NAME regression.consistencyTest.misspeltFunctionKey
+         COMMAND ${expect} "Unknown keyword 'leftValeu' in 'functions/piecewiseLinear' in system/consistencyDict line 10; valid: .*leftValue.*did you mean 'leftValue'"
+                 $<TARGET_FILE:consistencyTest> -case ${cases}/misspeltFunctionKey)
+add_test(NAME regression.consistencyTest.misspeltTopLevelKey
+         COMMAND ${expect} "Unknown keyword 'hFactor' in system/consistencyDict line 6; valid: .*hFactors.*did you mean 'hFactors'"
+                 $<TARGET_FILE:consistencyTest> -case ${cases}/misspeltTopLevelKey)
+# A method named on the command line: the location is the -set.
+add_test(NAME regression.consistencyTest.unknownMethodFromSet
+         COMMAND ${expect} "Unknown correction 'dfmp' in command line -set system/consistencyDict:methods.*did you mean 'dfpm'"
+                 $<TARGET_FILE:consistencyTest> -case ${cases}/unknownMethod
+                 -set "system/consistencyDict:methods=(none dfmp)")
+set_tests_properties(regression.consistencyTest.unknownDistributionType
+    regression.consistencyTest.unknownMethod regression.consistencyTest.misspeltFunctionKey
+    regression.consistencyTest.misspeltTopLevelKey regression.consistencyTest.unknownMethodFromSet
+    PROPERTIES LABELS regression)
+
+# generateParticles on the dam break at dx 0.02: counts, mass, 0/*.vtp and *.pvd, and an error.
+add_test(NAME regression.generateParticles.damBreak2D
+         COMMAND ${CMAKE_COMMAND} -DAPP=$<TARGET_FILE:generateParticles> -DCASE=${cases}/generateParticles
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/generateParticles.damBreak2D
+                 -DFLUID=1250 -DWALL=918 -DMASS=500
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/checkGenerateParticles.cmake)
+set_tests_properties(regression.generateParticles.damBreak2D PROPERTIES LABELS regression TIMEOUT 60)

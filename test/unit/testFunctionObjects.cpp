@@ -1,0 +1,454 @@
+// Function objects surgeFront, columnHeight, energy and probes, built through the registry from
+// a controlDict-like dictionary on hand-made particle blocks; the .dat files are read back and
+// compared with closed-form values (front of a block, Martin & Moyce scalings, lattice sums of
+// kinetic and potential energy, Shepard interpolation of constant and linear pressure fields),
+// plus write control, restart continuation and the keyword errors.
+#include "sph/core/Dictionary.hpp"
+#include "sph/core/Error.hpp"
+#include "sph/functionObjects/FunctionObject.hpp"
+#include "sph/physics/FluidSystem.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using sph::Dictionary;
+using sph::FluidSystem;
+using sph::FunctionObject;
+using sph::FunctionObjectContext;
+using sph::Real;
+
+class TempDir {
+public:
+    TempDir()
+    {
+        static std::atomic<int> counter{0};
+        const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
+        path_ = fs::temp_directory_path()
+              / ("sphFO-" + std::to_string(::getpid()) + "-" + std::to_string(stamp) + "-"
+                 + std::to_string(counter++));
+        fs::create_directories(path_);
+    }
+    ~TempDir()
+    {
+        std::error_code ec;
+        fs::remove_all(path_, ec);
+    }
+    const fs::path& path() const { return path_; }
+
+private:
+    fs::path path_;
+};
+
+struct DatFile {
+    std::string header;
+    std::vector<std::vector<Real>> rows;
+};
+
+DatFile readDat(const fs::path& file)
+{
+    std::ifstream in(file);
+    EXPECT_TRUE(in.good()) << file;
+    DatFile out;
+    for (std::string line; std::getline(in, line);) {
+        if (line.empty()) continue;
+        if (line[0] == '#') {
+            out.header = line;
+            continue;
+        }
+        std::istringstream words(line);
+        std::vector<Real> row;
+        for (std::string w; words >> w;) row.push_back(std::strtod(w.c_str(), nullptr));
+        out.rows.push_back(row);
+    }
+    return out;
+}
+
+// A block of nx x ny particles on a lattice of spacing dx, centres origin + (i + 1/2, j + 1/2) dx,
+// mass rho0 dx^2, density rho0; water-like dam-break constants.
+FluidSystem<2> block(int nx, int ny, Real dx, sph::Vec<2> origin = sph::Vec<2>::Zero())
+{
+    FluidSystem<2> s;
+    s.dx = dx;
+    s.rho0 = 1000.0;
+    s.gravity = sph::Vec<2>(0.0, -9.81);
+    s.fluid.resize(std::size_t(nx) * std::size_t(ny));
+    std::size_t k = 0;
+    for (int i = 0; i < nx; ++i) {
+        for (int j = 0; j < ny; ++j, ++k) {
+            s.fluid.position[k] = origin + sph::Vec<2>((i + 0.5) * dx, (j + 0.5) * dx);
+            s.fluid.mass[k] = s.rho0 * dx * dx;
+            s.fluid.density[k] = s.rho0;
+        }
+    }
+    return s;
+}
+
+void addParticle(FluidSystem<2>& s, Real x, Real y)
+{
+    const std::size_t n = s.fluid.size();
+    s.fluid.resize(n + 1);
+    s.fluid.position[n] = sph::Vec<2>(x, y);
+    s.fluid.mass[n] = s.rho0 * s.dx * s.dx;
+    s.fluid.density[n] = s.rho0;
+}
+
+FunctionObjectContext contextIn(const TempDir& dir)
+{
+    FunctionObjectContext c;
+    c.caseRoot = dir.path();
+    return c;
+}
+
+std::vector<std::unique_ptr<FunctionObject>> build(const std::string& text,
+                                                   const FunctionObjectContext& c)
+{
+    return FunctionObject::New(Dictionary::parse(text, "system/controlDict"), c);
+}
+
+// Builds one function object, writes one row of s, returns the file.
+DatFile runOnce(const std::string& text, const FluidSystem<2>& s, const std::string& name)
+{
+    TempDir dir;
+    auto fos = build(text, contextIn(dir));
+    EXPECT_EQ(fos.size(), 1u);
+    for (auto& fo : fos) fo->execute(s);
+    return readDat(dir.path() / "postProcessing" / name / "0" / (name + ".dat"));
+}
+
+// The file holds 12 significant digits.
+void expectClose(Real actual, Real expected)
+{
+    EXPECT_NEAR(actual, expected, 1e-11 * std::max(1.0, std::abs(expected)));
+}
+
+// Sum of (i + 1/2)^2 over i = 0 .. n-1.
+Real sumOfSquares(int n) { return n * (4.0 * n * n - 1.0) / 12.0; }
+
+// ---- surgeFront -------------------------------------------------------------------------------
+
+TEST(SurgeFront, BlockOfWidthLHasZOneAndMartinMoyceTime)
+{
+    auto s = block(10, 20, 0.05); // 0.5 m x 1.0 m
+    s.time = 0.1;
+    const auto f = runOnce("front { type surgeFront; L 0.5; }", s, "front");
+    EXPECT_EQ(f.header, "# time xFront T Z");
+    ASSERT_EQ(f.rows.size(), 1u);
+    ASSERT_EQ(f.rows[0].size(), 4u);
+    expectClose(f.rows[0][0], 0.1);
+    expectClose(f.rows[0][1], 0.5); // centre 0.475 + dx/2
+    expectClose(f.rows[0][2], 0.1 * std::sqrt(2.0 * 9.81 / 0.5));
+    expectClose(f.rows[0][3], 1.0);
+}
+
+TEST(SurgeFront, WallPositionAndFrontOffsetShiftTheFront)
+{
+    auto s = block(10, 20, 0.05, sph::Vec<2>(0.1, 0.0));
+    const auto shifted = runOnce("front { type surgeFront; L 0.5; wallPosition 0.1; }", s, "front");
+    expectClose(shifted.rows.at(0).at(1), 0.5);
+    const auto pysph = runOnce("front { type surgeFront; L 0.5; wallPosition 0.1; frontOffset 0; }",
+                               s, "front");
+    expectClose(pysph.rows.at(0).at(1), 0.475);
+    expectClose(pysph.rows.at(0).at(3), 0.95);
+}
+
+TEST(SurgeFront, IsolatedSplashParticleIsIgnoredUnlessSwitchedOff)
+{
+    auto s = block(10, 20, 0.05);
+    addParticle(s, 1.2, 0.3); // alone: nearest fluid particle 0.7 m away
+    const auto dflt = runOnce("front { type surgeFront; L 0.5; }", s, "front");
+    expectClose(dflt.rows.at(0).at(1), 0.5);
+    const auto off = runOnce("front { type surgeFront; L 0.5; splashDistance 0; }", s, "front");
+    expectClose(off.rows.at(0).at(1), 1.225);
+    expectClose(off.rows.at(0).at(3), 1.225 / 0.5);
+
+    // Two particles 0.04 apart are a droplet, not spray: the farther one is the front.
+    addParticle(s, 1.24, 0.3);
+    const auto pair = runOnce("front { type surgeFront; L 0.5; }", s, "front");
+    expectClose(pair.rows.at(0).at(1), 1.265);
+}
+
+TEST(SurgeFront, NoFluidGivesNaN)
+{
+    FluidSystem<2> s;
+    s.dx = 0.05;
+    s.time = 0.2;
+    const auto f = runOnce("front { type surgeFront; L 0.5; }", s, "front");
+    ASSERT_EQ(f.rows.size(), 1u);
+    EXPECT_TRUE(std::isnan(f.rows[0][1]));
+    EXPECT_TRUE(std::isnan(f.rows[0][3]));
+    expectClose(f.rows[0][2], 0.0); // no gravity
+}
+
+// ---- columnHeight -----------------------------------------------------------------------------
+
+TEST(ColumnHeight, BlockHeightAtTheWallIgnoringParticlesOutsideTheBand)
+{
+    auto s = block(10, 20, 0.05);
+    for (int j = 20; j < 30; ++j) addParticle(s, 0.325, (j + 0.5) * 0.05); // a tower at x = 0.325
+    addParticle(s, 0.025, 1.6);                                            // spray above the wall
+    s.time = 0.3;
+    const auto f = runOnce("height { type columnHeight; H 1.0; L 0.5; }", s, "height");
+    EXPECT_EQ(f.header, "# time height tau H");
+    ASSERT_EQ(f.rows.size(), 1u);
+    expectClose(f.rows[0][1], 1.0);
+    expectClose(f.rows[0][2], 0.3 * std::sqrt(9.81 / 0.5));
+    expectClose(f.rows[0][3], 1.0);
+
+    // A band reaching the tower, and the spray counted, each change the answer.
+    const auto wide = runOnce("height { type columnHeight; H 1.0; L 0.5; band 0.4; }", s, "height");
+    expectClose(wide.rows.at(0).at(1), 1.5);
+    const auto spray = runOnce("height { type columnHeight; H 2.0; L 0.5; splashDistance 0; "
+                               "floorPosition 0.1; frontOffset 0; }",
+                               s, "height");
+    expectClose(spray.rows.at(0).at(1), 1.5);
+    expectClose(spray.rows.at(0).at(3), 0.75);
+}
+
+TEST(ColumnHeight, OneDimensionalCaseIsAnError)
+{
+    TempDir dir;
+    auto c = contextIn(dir);
+    c.dimension = 1;
+    EXPECT_THROW(build("height { type columnHeight; H 1; L 0.5; }", c), sph::Error);
+}
+
+// ---- energy -----------------------------------------------------------------------------------
+
+TEST(Energy, KineticAndPotentialEnergyOfALatticeBlock)
+{
+    const int nx = 10, ny = 20;
+    const Real dx = 0.05, m = 1000.0 * dx * dx, g = 9.81;
+    auto s = block(nx, ny, dx);
+    for (std::size_t k = 0; k < s.fluid.size(); ++k) {
+        const auto& x = s.fluid.position[k];
+        s.fluid.velocity[k] = sph::Vec<2>(x[1], -x[0]); // rigid rotation, |v|^2 = x^2 + y^2
+    }
+    s.wall.resize(5); // wall particles carry no energy
+    for (std::size_t k = 0; k < 5; ++k) {
+        s.wall.mass[k] = 1.0e6;
+        s.wall.velocity[k] = sph::Vec<2>(3.0, 0.0);
+        s.wall.position[k] = sph::Vec<2>(0.0, 10.0);
+    }
+    const Real sumX2 = ny * dx * dx * sumOfSquares(nx);
+    const Real sumY2 = nx * dx * dx * sumOfSquares(ny);
+    const Real kinetic = 0.5 * m * (sumX2 + sumY2);
+    const Real mass = m * nx * ny, H = ny * dx, W = nx * dx;
+
+    const auto f = runOnce("e { type energy; }", s, "e");
+    EXPECT_EQ(f.header, "# time kinetic potential total");
+    ASSERT_EQ(f.rows.size(), 1u);
+    expectClose(f.rows[0][1], kinetic);
+    expectClose(f.rows[0][2], mass * g * H / 2.0); // centre of mass at H/2
+    expectClose(f.rows[0][3], kinetic + mass * g * H / 2.0);
+
+    const auto ref = runOnce("e { type energy; referenceLevel 0.2; }", s, "e");
+    expectClose(ref.rows.at(0).at(2), mass * g * (H / 2.0 - 0.2));
+
+    // Gravity along -x: the height is x.
+    s.gravity = sph::Vec<2>(-g, 0.0);
+    const auto sideways = runOnce("e { type energy; }", s, "e");
+    expectClose(sideways.rows.at(0).at(2), mass * g * W / 2.0);
+}
+
+// ---- probes -----------------------------------------------------------------------------------
+
+TEST(Probes, ShepardRecoversConstantAndLinearPressureAndDryPointsAreNaN)
+{
+    auto s = block(20, 20, 0.05); // [0, 1] x [0, 1]
+    const std::string dict = "p { type probes; points ((0.5 0.5) (0.4321 0.3456) (0.5 0.99) "
+                             "(3 0.2) (0.025 0.975)); }";
+    for (std::size_t k = 0; k < s.fluid.size(); ++k) s.fluid.pressure[k] = 7.0;
+    const auto c = runOnce(dict, s, "p");
+    EXPECT_EQ(c.header, "# time p0 p1 p2 p3 p4");
+    ASSERT_EQ(c.rows.size(), 1u);
+    for (int k : {1, 2, 3, 5}) expectClose(c.rows[0].at(k), 7.0); // C0, at the surface too
+    EXPECT_TRUE(std::isnan(c.rows[0].at(4)));
+
+    // Hydrostatic p = 1000 + 9810 (1 - y).
+    for (std::size_t k = 0; k < s.fluid.size(); ++k)
+        s.fluid.pressure[k] = 1000.0 + 9810.0 * (1.0 - s.fluid.position[k][1]);
+    const auto lin = runOnce(dict, s, "p");
+    ASSERT_EQ(lin.rows.size(), 1u);
+    expectClose(lin.rows[0][1], 1000.0 + 9810.0 * 0.5);                          // symmetric
+    // Off the lattice's symmetry points Shepard errs by grad p times the offset of the weighted
+    // centroid of the neighbours: here 0.27 % of (grad p) dx.
+    EXPECT_NEAR(lin.rows[0][2], 1000.0 + 9810.0 * (1.0 - 0.3456), 5e-3 * 9810.0 * 0.05);
+    EXPECT_TRUE(std::isnan(lin.rows[0][4]));
+    // At the free surface Shepard sees only the particles below: biased upwards.
+    EXPECT_GT(lin.rows[0][3], 1000.0 + 9810.0 * 0.01 + 0.1 * 9810.0 * 0.05);
+}
+
+TEST(Probes, RadiusDecidesWhetherAPointIsDry)
+{
+    auto s = block(20, 20, 0.05);
+    for (std::size_t k = 0; k < s.fluid.size(); ++k) s.fluid.pressure[k] = 3.0;
+    // The nearest particle centre (0.975, 0.975) is 0.1 * sqrt(2) = 0.1414 from (1.075, 1.075).
+    const auto inside = runOnce("p { type probes; points ((1.075 1.075)); radius 0.15; }", s, "p");
+    expectClose(inside.rows.at(0).at(1), 3.0);
+    const auto dry = runOnce("p { type probes; points ((1.075 1.075)); }", s, "p"); // 2.6 dx = 0.13
+    EXPECT_TRUE(std::isnan(dry.rows.at(0).at(1)));
+}
+
+TEST(Probes, PointWithWrongDimensionIsAnErrorNamingIt)
+{
+    TempDir dir;
+    try {
+        build("p\n{\n    type probes;\n    points ((0.1 0.05) (3 0.2 1));\n}\n", contextIn(dir));
+        FAIL() << "no error";
+    } catch (const sph::Error& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("Probe point 1"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("(3 0.2 1)"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("2D"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("system/controlDict line 4"), std::string::npos) << msg;
+    }
+    EXPECT_FALSE(fs::exists(dir.path() / "postProcessing")) << "no file for a rejected probe";
+}
+
+TEST(Probes, ThreeDimensionalSystemForTwoDimensionalPointsIsAnError)
+{
+    TempDir dir;
+    auto fos = build("p { type probes; points ((0.1 0.05)); radius 0.1; }", contextIn(dir));
+    FluidSystem<3> s3;
+    EXPECT_THROW(fos.at(0)->execute(s3), sph::Error);
+}
+
+// ---- common behaviour -------------------------------------------------------------------------
+
+TEST(FunctionObjects, AllFourAreRegisteredAndBuiltFromOneDictionary)
+{
+    for (const char* key : {"surgeFront", "columnHeight", "energy", "probes"})
+        EXPECT_TRUE(FunctionObject::registry().contains(key)) << key;
+    TempDir dir;
+    auto fos = build("front { type surgeFront; L 0.5; }\n"
+                     "height { type columnHeight; H 1; L 0.5; }\n"
+                     "e { type energy; writeEvery 3; }\n"
+                     "p { type probes; points ((0.1 0.05)); }\n",
+                     contextIn(dir));
+    ASSERT_EQ(fos.size(), 4u);
+    EXPECT_EQ(fos[0]->name(), "front");
+    EXPECT_EQ(fos[3]->name(), "p");
+    const auto s = block(4, 4, 0.05);
+    for (auto& fo : fos) fo->execute(s);
+    for (const char* n : {"front", "height", "e", "p"}) {
+        const auto f = readDat(dir.path() / "postProcessing" / n / "0" / (std::string(n) + ".dat"));
+        EXPECT_EQ(f.rows.size(), 1u) << n;
+    }
+}
+
+TEST(FunctionObjects, WriteEveryTwoWritesEverySecondStep)
+{
+    TempDir dir;
+    auto fos = build("e { type energy; writeEvery 2; }", contextIn(dir));
+    auto s = block(2, 2, 0.1);
+    for (int step = 0; step <= 5; ++step) {
+        s.step = step;
+        s.time = 0.01 * step;
+        fos.at(0)->execute(s);
+    }
+    const auto f = readDat(dir.path() / "postProcessing/e/0/e.dat");
+    ASSERT_EQ(f.rows.size(), 3u);
+    expectClose(f.rows[0][0], 0.0);
+    expectClose(f.rows[1][0], 0.02);
+    expectClose(f.rows[2][0], 0.04);
+}
+
+TEST(FunctionObjects, RestartAppendsWithoutDuplicatingRows)
+{
+    TempDir dir;
+    const std::string text = "front { type surgeFront; L 0.5; }";
+    auto s = block(10, 4, 0.05);
+    {
+        auto fos = build(text, contextIn(dir));
+        for (int step = 0; step <= 3; ++step) {
+            s.step = step;
+            s.time = 0.1 * step;
+            fos.at(0)->execute(s);
+        }
+    }
+    auto c = contextIn(dir);
+    c.restart = true;
+    c.startTime = 0.2;
+    c.startTimeName = "0.2";
+    s = block(12, 4, 0.05); // the restarted run's front is at 0.6
+    {
+        auto fos = build(text, c);
+        for (int step = 2; step <= 4; ++step) {
+            s.step = step;
+            s.time = 0.1 * step;
+            fos.at(0)->execute(s);
+        }
+    }
+    const auto f = readDat(dir.path() / "postProcessing/front/0/front.dat");
+    EXPECT_EQ(f.header, "# time xFront T Z");
+    ASSERT_EQ(f.rows.size(), 5u);
+    const Real front[] = {0.5, 0.5, 0.6, 0.6, 0.6};
+    for (int k = 0; k < 5; ++k) {
+        expectClose(f.rows[k][0], 0.1 * k);
+        expectClose(f.rows[k][1], front[k]);
+    }
+    EXPECT_FALSE(fs::exists(dir.path() / "postProcessing/front/0.2"));
+}
+
+TEST(FunctionObjects, UnknownKeywordIsAnErrorNamingItAndWritesNoFile)
+{
+    TempDir dir;
+    try {
+        build("front\n{\n    type surgeFront;\n    L 0.5;\n    wallPostion 0.1;\n}\n",
+              contextIn(dir));
+        FAIL() << "no error";
+    } catch (const sph::Error& e) {
+        const std::string msg = e.what();
+        EXPECT_NE(msg.find("wallPostion"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("system/controlDict line 5"), std::string::npos) << msg;
+        EXPECT_NE(msg.find("did you mean 'wallPosition'"), std::string::npos) << msg;
+    }
+    EXPECT_FALSE(fs::exists(dir.path() / "postProcessing"));
+}
+
+TEST(FunctionObjects, MissingOrInvalidKeywordsAreErrors)
+{
+    TempDir dir;
+    const auto c = contextIn(dir);
+    const auto message = [&](const std::string& text) {
+        try {
+            build(text, c);
+        } catch (const sph::Error& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(message("front { type surgeFront; }").find("Missing entry 'L'"), std::string::npos);
+    EXPECT_NE(message("front { type surgeFront; L -1; }").find("positive"), std::string::npos);
+    EXPECT_NE(message("h { type columnHeight; L 0.5; }").find("'H'"), std::string::npos);
+    EXPECT_NE(message("h { type columnHeight; H 1; L 0.5; band 0; }").find("band"),
+              std::string::npos);
+    EXPECT_NE(message("p { type probes; points (); }").find("at least one"), std::string::npos);
+    EXPECT_NE(message("p { type probes; points ((1 1)); radius -1; }").find("radius"),
+              std::string::npos);
+    EXPECT_NE(message("e { type energy; writeEvery 0; }").find("writeEvery"), std::string::npos);
+}
+
+TEST(FunctionObjects, DefaultsInParticleSpacingsNeedTheSpacing)
+{
+    TempDir dir;
+    auto fos = build("front { type surgeFront; L 0.5; }", contextIn(dir));
+    auto s = block(2, 2, 0.05);
+    s.dx = 0.0;
+    EXPECT_THROW(fos.at(0)->execute(s), sph::Error);
+}
+
+} // namespace
