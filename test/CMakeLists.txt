@@ -7,7 +7,7 @@ target_link_libraries(sphUnitTests PRIVATE sph::sph GTest::gtest GTest::gtest_ma
 # Some tests use VTK's own readers to prove the output is what VTK expects.
 target_link_libraries(sphUnitTests PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOXMLParser)
 target_compile_definitions(sphUnitTests PRIVATE
-    SPH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    SPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SPH_BINARY_DIR="${PROJECT_BINARY_DIR}")
 gtest_discover_tests(sphUnitTests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 

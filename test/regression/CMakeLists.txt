@@ -43,3 +43,9 @@ add_test(NAME regression.generateParticles.damBreak2D
                  -DFLUID=1250 -DWALL=918 -DMASS=500
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/checkGenerateParticles.cmake)
 set_tests_properties(regression.generateParticles.damBreak2D PROPERTIES LABELS regression TIMEOUT 60)
+
+# A run made to blow up stops cleanly with the guard's message and a readable last state.
+add_test(NAME regression.damBreakFoam.guardStopsABlowUp
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/guardStop.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/guardStop)
+set_tests_properties(regression.damBreakFoam.guardStopsABlowUp PROPERTIES LABELS regression TIMEOUT 120)

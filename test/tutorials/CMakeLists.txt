@@ -17,3 +17,14 @@ sph_add_tutorial_test(plugins.myCorrection tutorials/plugins/myCorrection)
 # The consistency tests of the corrections (methods.md §3), figures included (needs matplotlib).
 sph_add_tutorial_test(consistencyTest.discontinuous1D tutorials/consistencyTest/discontinuous1D TIMEOUT 120)
 sph_add_tutorial_test(consistencyTest.disordered2D tutorials/consistencyTest/disordered2D TIMEOUT 120)
+
+# The paper's dam break, shortened (dx 0.02 to t = 0.6 s, T = 3.8): the surge front must stay
+# within 10% of Martin & Moyce (1952) on average (etc/scripts/frontError.py).
+sph_add_tutorial_test(damBreakFoam.damBreak2D tutorials/damBreakFoam/damBreak2D TIMEOUT 900
+    ARGS -set system/controlDict:endTime=0.6 -set system/particleDict:dx=0.02)
+add_test(NAME regression.damBreakFoam.frontAgainstMartinMoyce
+         COMMAND ${PROJECT_SOURCE_DIR}/etc/scripts/frontError.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/damBreakFoam.damBreak2D/postProcessing/surgeFront/0/surgeFront.dat --max 0.10)
+set_tests_properties(regression.damBreakFoam.frontAgainstMartinMoyce PROPERTIES LABELS regression
+    DEPENDS tutorial.damBreakFoam.damBreak2D FIXTURES_REQUIRED damBreak2D)
+set_tests_properties(tutorial.damBreakFoam.damBreak2D PROPERTIES FIXTURES_SETUP damBreak2D)

@@ -360,7 +360,7 @@ TEST(ParticleGenerator, OverlappingBlocksAreFilledOnce)
 
 TEST(ParticleGenerator, AnnotatedCaseDictIsTheDamBreak)
 {
-    const Dictionary pd = Dictionary::read(SPH_TEST_DATA_DIR "/../../etc/caseDicts/particleDict",
+    const Dictionary pd = Dictionary::read(SPH_SOURCE_DIR "/etc/caseDicts/particleDict",
                                            "etc/caseDicts/particleDict");
     const Dictionary pp = Dictionary::parse(physicalProperties, "constant/physicalProperties");
     FluidSystem<2> s;

@@ -55,7 +55,13 @@ int runApplication(Arguments& args, int argc, const char* const* argv,
             return 0;
         }
         const int rc = body(c, args);
-        if (rc == 0) c.checkOverridesUsed();
+        if (rc == 0) {
+            try {
+                c.checkOverridesUsed();
+            } catch (const Error& e) {
+                std::cerr << "Warning: " << e.what() << "\n";
+            }
+        }
         return rc;
     } catch (const Error& e) {
         std::cout.flush();

@@ -1,8 +1,8 @@
 // Weakly compressible SPH solver core (see WcsphSolver.hpp for the equations and choices).
 // Keywords: constant/physicalProperties rho0, mu, equationOfState {...};
-// system/sphSchemes kernel {...}, correction {...}, densityDiffusion { type deltaSPH |
-// molteniColagrossi | none; delta 0.1; }, artificialViscosity { alpha 0.02; }, pressureGradient
-// symmetric | corrected; system/sphSolution timeStep { cfl maxDeltaT viscousNumber forceNumber },
+// system/sphSchemes kernel {...}, correction {...}, correctedTerms (divergence densityGradient
+// pressureGradient), densityDiffusion { type deltaSPH | molteniColagrossi | none; delta 0.1; },
+// artificialViscosity { alpha 0.02; }; system/sphSolution timeStep { cfl maxDeltaT viscousNumber forceNumber },
 // guards { minDeltaT density (min max) domain { min (...); max (...); } }.
 #include "sph/physics/WcsphSolver.hpp"
 
@@ -47,8 +47,18 @@ void readSettings(Case& c, WcsphSettings& st, Real& rho0, Real& mu)
         if (st.alpha < 0) d->error("alpha", "alpha must not be negative");
         d->checkUnknownKeys({});
     }
-    st.correctedPressureGradient =
-        schemes.getChoice("pressureGradient", {"symmetric", "corrected"}, "symmetric") == "corrected";
+    // Which derivatives the correction is applied to (see WcsphSolver.hpp).
+    if (schemes.found("correctedTerms")) {
+        st.correctDivergence = st.correctDensityGradient = st.correctPressureGradient = false;
+        static const std::vector<std::string> valid{"divergence", "densityGradient", "pressureGradient"};
+        for (const std::string& t : schemes.get<std::vector<std::string>>("correctedTerms")) {
+            if (t == "divergence") st.correctDivergence = true;
+            else if (t == "densityGradient") st.correctDensityGradient = true;
+            else if (t == "pressureGradient") st.correctPressureGradient = true;
+            else schemes.error("correctedTerms", "Unknown corrected term '" + t + "'",
+                               "valid: divergence densityGradient pressureGradient" + didYouMean(t, valid));
+        }
+    }
 
     if (!c.has("system/sphSolution")) return;
     const Dictionary& sol = c.dict("system/sphSolution");
@@ -231,7 +241,8 @@ void WcsphSolver<Dim>::prepare()
 
     buildPairs();
     auto& level = f.integer("fallbackLevel");
-    corrected_ = correction_->usesMatrices();
+    corrected_ = correction_->usesMatrices()
+                 && (settings_.correctDivergence || settings_.correctDensityGradient || settings_.correctPressureGradient);
     if (corrected_) {
         correction_->compute(pairs_, weights_);
         std::copy(weights_.level.begin(), weights_.level.end(), level.begin());
@@ -250,7 +261,7 @@ void WcsphSolver<Dim>::momentum()
         dispatchBool(settings_.mu > 0, [&](auto L) {
             dispatchBool(walls, [&](auto Wl) {
                 dispatchBool(gravity, [&](auto G) {
-                    dispatchBool(corrected_, [&](auto C) {
+                    dispatchBool(corrected_ && settings_.correctDensityGradient, [&](auto C) {
                         dispatchBool(gradient, [&](auto D) {
                             momentumPass<decltype(A)::value, decltype(L)::value, decltype(Wl)::value,
                                          decltype(G)::value, decltype(C)::value, decltype(D)::value>();
@@ -272,7 +283,7 @@ void WcsphSolver<Dim>::continuity()
     const bool walls = s_.wall.size() > 0;
     dispatchBool(diffusion, [&](auto D) {
         dispatchBool(walls, [&](auto Wl) {
-            dispatchBool(corrected_, [&](auto C) {
+            dispatchBool(corrected_ && settings_.correctDivergence, [&](auto C) {
                 continuityPass<decltype(D)::value, decltype(Wl)::value, decltype(C)::value>();
             });
         });
@@ -421,7 +432,7 @@ void WcsphSolver<Dim>::momentumPass()
     const Real twoMu = 2.0 * settings_.mu;
     const Real alpha = settings_.alpha;
     const Vec<Dim> g = s_.gravity;
-    const bool correctedP = settings_.correctedPressureGradient && Corrected;
+    const bool correctedP = settings_.correctPressureGradient && corrected_;
     if constexpr (DensityGradient) gradRho_.resize(nf);
 
 #pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)

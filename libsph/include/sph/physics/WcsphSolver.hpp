@@ -5,16 +5,20 @@
 //   d rho_i/dt = -rho_i <div v>_i + delta h c0 sum_j V_j psi_ij . grad_i W_ij      (fluid j only)
 //   d v_i/dt   = -sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) grad_i W_ij + viscous + g
 //
-// Where the selected correction (system/sphSchemes correction) is applied, and why:
-//  - the velocity divergence of the continuity equation, <div v>_i = sum_j b_ij . (v_j - v_i):
-//    the corrected divergence is exact for linear velocity fields up to the free surface and the
-//    walls, where plain SPH underestimates it (truncated support);
-//  - the density gradient of delta-SPH (Antuono et al. 2010), <grad rho>_i = sum_j b_ij (rho_j -
-//    rho_i): the renormalised gradient the scheme is defined with;
-//  - the pressure force keeps the symmetric SPH form: it conserves momentum exactly and gives
-//    p = 0 at the free surface without a surface condition; a corrected pressure gradient is not
-//    antisymmetric and drifts in long runs (methods-reference §1.8.2). `pressureGradient corrected`
-//    in sphSchemes selects sum_j b_ij (p_j - p_i) / rho_i instead, for experiments.
+// Where the selected correction (system/sphSchemes correction) is applied, and why
+// (`correctedTerms (...)` in system/sphSchemes; default: densityGradient):
+//  - densityGradient: the density gradient of delta-SPH (Antuono et al. 2010),
+//    <grad rho>_i = sum_j b_ij (rho_j - rho_i), the renormalised gradient the scheme is defined
+//    with; without it the diffusion term's correction is wrong wherever the support is truncated
+//    (free surface, walls) and diffuses the hydrostatic stratification;
+//  - divergence: the velocity divergence of the continuity equation, sum_j b_ij . (v_j - v_i).
+//    Exact for linear velocity fields up to the free surface, but it is no longer the negative
+//    adjoint of the symmetric pressure gradient, so the discrete acoustic energy is not conserved:
+//    in our dam-break runs (dx = 0.02, cubic spline) fpm, kgf and cspm divergences all blew up
+//    between t = 0.3 and 0.9 s, while plain SPH and densityGradient-only runs reached 2 s;
+//  - pressureGradient: sum_j b_ij (p_j - p_i) / rho_i instead of the symmetric form, which
+//    conserves momentum exactly and gives p = 0 at the free surface; a corrected pressure gradient
+//    is not antisymmetric and drifts in long runs (methods-reference §1.8.2).
 // At the free surface and in splashes the correction falls back per particle (fpm/kgf -> cspm ->
 // none) as its degeneracy test decides; the level is written as the field `fallbackLevel`.
 //
@@ -59,7 +63,9 @@ struct SPH_EXPORT WcsphSettings {
     Diffusion diffusion = Diffusion::DeltaSph;
     Real delta = 0.1;
     Real alpha = 0.0;                 // Monaghan artificial viscosity (0 = off)
-    bool correctedPressureGradient = false;
+    bool correctDivergence = false;       // correctedTerms (densityGradient) by default
+    bool correctDensityGradient = true;
+    bool correctPressureGradient = false;
     // system/sphSolution
     Real cfl = 0.25;                  // dt <= cfl h / (c0 + max|v|)
     Real viscousNumber = 0.125;       // dt <= viscousNumber h^2 / nu

@@ -1,0 +1,78 @@
+// A water column at rest in a tank (the dam break without the dam break): after 0.5 s the
+// interior pressure must stay within 2% of rho0 g (H - y) and no particle may cross a wall, for
+// plain SPH and for the corrected schemes. Runs the real solver core on a small case.
+#include "sph/case/Case.hpp"
+#include "sph/particles/ParticleGenerator.hpp"
+#include "sph/physics/WcsphSolver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
+
+using namespace sph;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path writeCase(const std::string& correction)
+{
+    const fs::path dir = fs::temp_directory_path() / ("sphHydrostatic" + correction + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir / "system");
+    fs::create_directories(dir / "constant");
+    std::ofstream(dir / "system" / "controlDict") << "endTime 0.5; writeInterval 0.5;\n";
+    std::ofstream(dir / "system" / "sphSchemes")
+        << "kernel { type cubicSpline; hOverDx 1.3; }\n"
+        << "correction { type " << correction << "; }\n"
+        << "densityDiffusion { type deltaSPH; delta 0.1; }\n"
+        << "artificialViscosity { alpha 0.02; }\n";
+    std::ofstream(dir / "system" / "particleDict")
+        << "dimension 2; dx 0.025;\n"
+        << "fluid { blocks ( { min (0 0); max (0.5 0.5); } ); pressure hydrostatic; freeSurface 0.5; }\n"
+        << "walls ( { type box; min (0 0); max (0.5 0.8); layers 3; open (top); } );\n";
+    std::ofstream(dir / "constant" / "physicalProperties")
+        << "rho0 1000; mu 0.001; equationOfState { type tait; c0 31.3; gamma 7; }\n";
+    return dir;
+}
+
+class Hydrostatic : public ::testing::TestWithParam<std::string> {};
+
+} // namespace
+
+TEST_P(Hydrostatic, PressureStaysHydrostaticAndNoParticleCrossesAWall)
+{
+    const fs::path dir = writeCase(GetParam());
+    Case c(dir);
+    FluidSystem<2> s;
+    s.gravity = Vec<2>(0.0, -9.81);
+    generateParticles<2>(c.dict("system/particleDict"), c.dict("constant/physicalProperties"), s);
+    WcsphSolver<2> solver(c, s);
+    solver.initialise(false);
+    while (s.time < 0.5) solver.step(std::min(solver.stableStep().dt, 0.5 - s.time + 1e-15));
+
+    const Real rho0 = 1000.0, g = 9.81, H = 0.5, dx = 0.025;
+    std::size_t interior = 0;
+    for (std::size_t i = 0; i < s.fluid.size(); ++i) {
+        const Vec<2> x = s.fluid.position[i];
+        // No particle inside or beyond the walls (their first layer is dx/2 outside the faces).
+        EXPECT_GT(x[0], 0.0) << "particle " << s.fluid.id[i] << " crossed the left wall";
+        EXPECT_LT(x[0], 0.5) << "particle " << s.fluid.id[i] << " crossed the right wall";
+        EXPECT_GT(x[1], 0.0) << "particle " << s.fluid.id[i] << " crossed the bottom";
+        // Interior: away from the free surface, where the kernel support is full.
+        if (x[1] < H - 3 * dx && x[1] > 2 * dx) {
+            ++interior;
+            const Real expected = rho0 * g * (H - x[1]);
+            EXPECT_NEAR(s.fluid.pressure[i], expected, 0.02 * expected)
+                << "particle " << s.fluid.id[i] << " at y = " << x[1];
+        }
+        EXPECT_LT(s.fluid.velocity[i].norm(), 0.05) << "particle " << s.fluid.id[i] << " is not at rest";
+    }
+    EXPECT_GT(interior, 200u);
+    fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(Corrections, Hydrostatic, ::testing::Values("none", "fpm", "kgf"));
