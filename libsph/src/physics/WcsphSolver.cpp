@@ -34,7 +34,7 @@ void readSettings(Case& c, WcsphSettings& st, Real& rho0, Real& mu)
 
     const Dictionary& schemes = c.dict("system/sphSchemes");
     if (const Dictionary* d = schemes.findSubDict("densityDiffusion")) {
-        const std::string type = d->getChoice("type", {"none", "deltaSPH", "molteniColagrossi"});
+        const std::string type = d->getChoice("type", {"none", "deltaSPH", "molteniColagrossi"}, "deltaSPH");
         st.diffusion = type == "none" ? WcsphSettings::Diffusion::None
                        : type == "deltaSPH" ? WcsphSettings::Diffusion::DeltaSph
                                             : WcsphSettings::Diffusion::MolteniColagrossi;
@@ -68,11 +68,14 @@ void readSettings(Case& c, WcsphSettings& st, Real& rho0, Real& mu)
         st.forceNumber = d->getOrDefault<Real>("forceNumber", st.forceNumber);
         st.maxDeltaT = d->getOrDefault<Real>("maxDeltaT", st.maxDeltaT);
         if (!(st.cfl > 0)) d->error("cfl", "cfl must be positive");
+        if (!(st.viscousNumber > 0)) d->error("viscousNumber", "viscousNumber must be positive");
+        if (!(st.forceNumber > 0)) d->error("forceNumber", "forceNumber must be positive");
         if (!(st.maxDeltaT > 0)) d->error("maxDeltaT", "maxDeltaT must be positive");
         d->checkUnknownKeys({});
     }
     if (const Dictionary* d = sol.findSubDict("guards")) {
         st.minDeltaT = d->getOrDefault<Real>("minDeltaT", st.minDeltaT);
+        if (!(st.minDeltaT > 0)) d->error("minDeltaT", "minDeltaT must be positive");
         if (d->found("density")) {
             const auto band = d->get<std::vector<Real>>("density");
             if (band.size() != 2 || !(band[0] < 1.0 && band[1] > 1.0)) {
@@ -85,6 +88,9 @@ void readSettings(Case& c, WcsphSettings& st, Real& rho0, Real& mu)
             st.hasDomain = true;
             st.domainMin = dom->get<std::vector<Real>>("min");
             st.domainMax = dom->get<std::vector<Real>>("max");
+            for (std::size_t k = 0; k < std::min(st.domainMin.size(), st.domainMax.size()); ++k) {
+                if (!(st.domainMin[k] < st.domainMax[k])) dom->error("max", "domain max must be larger than min");
+            }
             dom->checkUnknownKeys({});
         }
         d->checkUnknownKeys({});
@@ -403,6 +409,18 @@ void WcsphSolver<Dim>::buildPairs()
         const Real r = r_[kk];
         // grad_i W_ij = W'(r) (x_i - x_j) / r = -W'(r) d_ij / r
         pairs_.gradW[kk] = r > 0 ? Vec<Dim>((-dWdr_[kk] / r) * pairs_.dx[kk]) : Vec<Dim>::Zero();
+    }
+    // Kernel sum sum_j W_ij V_j: about 1 in the bulk, about 0.5 at a free surface, small for
+    // splash particles (field `kernelSum`; the density guard skips particles below 0.5).
+    auto& kernelSum = s_.fluid.scalar("kernelSum");
+#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
+    for (Index i = 0; i < nfi; ++i) {
+        const std::size_t ii = std::size_t(i);
+        Real sum = 0.0;
+        for (Index k = fluidList_.offsets[ii]; k < fluidList_.offsets[ii + 1]; ++k) {
+            sum += pairs_.W[std::size_t(k)] * pairs_.V[std::size_t(k)];
+        }
+        kernelSum[ii] = sum;
     }
 }
 
