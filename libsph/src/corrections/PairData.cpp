@@ -38,6 +38,21 @@ Index findSelf(const NeighbourList& list, std::size_t i)
 
 } // namespace
 
+void evaluateKernel(const Kernel& kernel, std::size_t n, const Real* r, const Real* h, Real* W, Real* dWdr)
+{
+#pragma omp parallel if (Index(n) >= parallelThreshold)
+    {
+        std::size_t first = 0, count = n;
+#ifdef _OPENMP
+        const std::size_t threads = std::size_t(omp_get_num_threads());
+        const std::size_t t = std::size_t(omp_get_thread_num());
+        first = n * t / threads;
+        count = n * (t + 1) / threads - first;
+#endif
+        kernel.evaluate(count, r + first, h + first, W ? W + first : nullptr, dWdr ? dWdr + first : nullptr);
+    }
+}
+
 template <int Dim>
 void buildPairData(const Kernel& kernel, const std::vector<Vec<Dim>>& positions,
                    const std::vector<Real>& volume, const std::vector<Real>& h,
@@ -103,18 +118,7 @@ void buildPairData(const Kernel& kernel, const std::vector<Vec<Dim>>& positions,
 
     // Pass 2: kernel values, one batched call per thread over its block of pairs.
     Real* dWdr = withGradient ? scratch.dWdr.data() : nullptr;
-#pragma omp parallel if (Index(np) >= parallelThreshold)
-    {
-        std::size_t first = 0, count = np;
-#ifdef _OPENMP
-        const std::size_t threads = std::size_t(omp_get_num_threads());
-        const std::size_t t = std::size_t(omp_get_thread_num());
-        first = np * t / threads;
-        count = np * (t + 1) / threads - first;
-#endif
-        kernel.evaluate(count, r + first, hPair + first, out.W.data() + first,
-                        dWdr ? dWdr + first : nullptr);
-    }
+    evaluateKernel(kernel, np, r, hPair, out.W.data(), dWdr);
 
     // Pass 3: grad_i W_ij = W'(r) (x_i - x_j) / r = -W'(r) d_ij / r.
     if (withGradient) {

@@ -3,6 +3,7 @@
 #include "sph/io/PvdSeries.hpp"
 
 #include "sph/core/Error.hpp"
+#include "VtkMessages.hpp"
 
 #include <vtkCommand.h>
 #include <vtkNew.h>
@@ -23,24 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Collects VTK's error and warning messages (an object with an observer does not print them).
-class MessageCollector : public vtkCommand {
-public:
-    static MessageCollector* New() { return new MessageCollector; }
-    void Execute(vtkObject*, unsigned long, void* callData) override
-    {
-        std::string text = callData ? static_cast<const char*>(callData) : "unknown VTK error";
-        while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-        messages.push_back(text);
-    }
-    std::string joined() const
-    {
-        std::string out;
-        for (const auto& m : messages) out += (out.empty() ? "" : "; ") + m;
-        return out;
-    }
-    std::vector<std::string> messages;
-};
+using io::MessageCollector;
 
 std::string xmlEscape(const std::string& s)
 {

@@ -9,6 +9,7 @@
 #include "sph/io/ParticleIO.hpp"
 
 #include "sph/core/Error.hpp"
+#include "VtkMessages.hpp"
 
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
@@ -42,24 +43,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Collects VTK's error and warning messages (an object with an observer does not print them).
-class MessageCollector : public vtkCommand {
-public:
-    static MessageCollector* New() { return new MessageCollector; }
-    void Execute(vtkObject*, unsigned long, void* callData) override
-    {
-        std::string text = callData ? static_cast<const char*>(callData) : "unknown VTK error";
-        while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-        messages.push_back(text);
-    }
-    std::string joined() const
-    {
-        std::string out;
-        for (const auto& m : messages) out += (out.empty() ? "" : "; ") + m;
-        return out;
-    }
-    std::vector<std::string> messages;
-};
+using io::MessageCollector;
 
 // Structure checks of a .vtp before VTK reads it (see the file comment for why).
 class LayoutCheck {

@@ -4,6 +4,7 @@
 #include "sph/io/ParticleIO.hpp"
 
 #include "sph/core/Error.hpp"
+#include "VtkMessages.hpp"
 
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
@@ -31,25 +32,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Collects VTK's error and warning messages so they become one sph::Error instead of text on the
-// terminal (an object with an observer does not print to vtkOutputWindow).
-class MessageCollector : public vtkCommand {
-public:
-    static MessageCollector* New() { return new MessageCollector; }
-    void Execute(vtkObject*, unsigned long, void* callData) override
-    {
-        std::string text = callData ? static_cast<const char*>(callData) : "unknown VTK error";
-        while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-        messages.push_back(text);
-    }
-    std::string joined() const
-    {
-        std::string out;
-        for (const auto& m : messages) out += (out.empty() ? "" : "; ") + m;
-        return out;
-    }
-    std::vector<std::string> messages;
-};
+using io::MessageCollector;
 
 [[noreturn]] void fail(const fs::path& file, const std::string& what)
 {

@@ -14,10 +14,6 @@
 #include <limits>
 #include <type_traits>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
-
 namespace sph {
 
 namespace {
@@ -319,7 +315,7 @@ void WcsphSolver<Dim>::wallPressure()
             r_[std::size_t(k)] = j < nf ? (xw - x_[j]).norm() : 2.0 * radius_;
         }
     }
-    kernel_->evaluate(np, r_.data(), hPair_.data(), dWdr_.data(), nullptr);
+    evaluateKernel(*kernel_, np, r_.data(), hPair_.data(), dWdr_.data(), nullptr);
     const Vec<Dim> g = s_.gravity;
 #pragma omp parallel for schedule(static) if (nwi >= parallelThreshold)
     for (Index i = 0; i < nwi; ++i) {
@@ -389,19 +385,7 @@ void WcsphSolver<Dim>::buildPairs()
             if (j == ii) pairs_.self[ii] = k;
         }
     }
-    // Kernel values in one batched call per thread block.
-#pragma omp parallel if (Index(np) >= parallelThreshold)
-    {
-        std::size_t first = 0, count = np;
-#ifdef _OPENMP
-        const std::size_t threads = std::size_t(omp_get_num_threads());
-        const std::size_t t = std::size_t(omp_get_thread_num());
-        first = np * t / threads;
-        count = np * (t + 1) / threads - first;
-#endif
-        kernel_->evaluate(count, r_.data() + first, hPair_.data() + first, pairs_.W.data() + first,
-                          dWdr_.data() + first);
-    }
+    evaluateKernel(*kernel_, np, r_.data(), hPair_.data(), pairs_.W.data(), dWdr_.data());
     const Index npi = Index(np);
 #pragma omp parallel for schedule(static) if (npi >= parallelThreshold)
     for (Index k = 0; k < npi; ++k) {

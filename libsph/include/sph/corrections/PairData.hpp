@@ -35,6 +35,10 @@ struct PairData {
     std::size_t pairs() const { return list ? list->pairs() : 0; }
 };
 
+// Kernel values of n pairs, one batched Kernel::evaluate call per OpenMP thread over its block.
+SPH_EXPORT void evaluateKernel(const Kernel& kernel, std::size_t n, const Real* r, const Real* h,
+                               Real* W, Real* dWdr);
+
 // How the smoothing length of a pair is chosen: h_i of the target (gather form, the paper's 1D
 // tests) or the mean (h_i + h_j)/2 (flow solvers, symmetric in i and j).
 enum class PairSmoothing { Gather, Average };
