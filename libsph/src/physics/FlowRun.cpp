@@ -56,16 +56,16 @@ template <int Dim>
 std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphSettings& st)
 {
     const auto& f = s.fluid;
-    const auto& kernelSum = f.scalar("kernelSum");
+    const auto& neighbours = f.integer("neighbours");
     for (std::size_t i = 0; i < f.size(); ++i) {
         const bool finite = f.position[i].allFinite() && f.velocity[i].allFinite() && std::isfinite(f.density[i]);
         if (!finite) {
             return "non-finite state (position, velocity or density is NaN or Inf) of " + describe(f, i);
         }
-        // The density band is a test of the bulk: an isolated splash particle (kernel sum below
-        // 0.5, less than a free-surface particle has) may expand freely without the run failing.
+        // The density band is a test of the bulk and the free surface: a splash (a droplet of a
+        // few particles, fewer than splashNeighbours neighbours) may expand without failing the run.
         const Real r = f.density[i] / s.rho0;
-        if ((r < st.densityMin || r > st.densityMax) && kernelSum[i] >= 0.5) {
+        if ((r < st.densityMin || r > st.densityMax) && neighbours[i] >= st.splashNeighbours) {
             std::ostringstream ss;
             ss << "density " << f.density[i] << " (" << r << " rho0) outside the guard band (" << st.densityMin
                << " " << st.densityMax << ") of " << describe(f, i);

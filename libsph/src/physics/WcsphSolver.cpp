@@ -71,6 +71,7 @@ void readSettings(Case& c, WcsphSettings& st, Real& rho0, Real& mu)
     }
     if (const Dictionary* d = sol.findSubDict("guards")) {
         st.minDeltaT = d->getOrDefault<Real>("minDeltaT", st.minDeltaT);
+        st.splashNeighbours = d->getOrDefault<int>("splashNeighbours", st.splashNeighbours);
         if (!(st.minDeltaT > 0)) d->error("minDeltaT", "minDeltaT must be positive");
         if (d->found("density")) {
             const auto band = d->get<std::vector<Real>>("density");
@@ -395,8 +396,10 @@ void WcsphSolver<Dim>::buildPairs()
         pairs_.gradW[kk] = r > 0 ? Vec<Dim>((-dWdr_[kk] / r) * pairs_.dx[kk]) : Vec<Dim>::Zero();
     }
     // Kernel sum sum_j W_ij V_j: about 1 in the bulk, about 0.5 at a free surface, small for
-    // splash particles (field `kernelSum`; the density guard skips particles below 0.5).
+    // splash particles (field `kernelSum`), and the neighbour count (field `neighbours`, self and
+    // walls included) that the density guard uses to tell splashes from the bulk.
     auto& kernelSum = s_.fluid.scalar("kernelSum");
+    auto& neighbours = s_.fluid.integer("neighbours");
 #pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
         const std::size_t ii = std::size_t(i);
@@ -405,6 +408,7 @@ void WcsphSolver<Dim>::buildPairs()
             sum += pairs_.W[std::size_t(k)] * pairs_.V[std::size_t(k)];
         }
         kernelSum[ii] = sum;
+        neighbours[ii] = int(fluidList_.count(ii));
     }
 }
 

@@ -5,7 +5,8 @@
 //
 // Stability guards (system/sphSolution guards { ... }): a non-finite position, velocity or
 // density, a particle outside `domain`, a density outside `density (min max)` times rho0 (for
-// particles with a kernel sum of at least 0.5: the bulk and the free surface, not splashes), or a
+// particles with at least `splashNeighbours` (6) neighbours: the bulk and the free surface, not
+// droplets of a few particles), or a
 // time step below `minDeltaT` stops the run with a message naming the time, the particle and the
 // quantity; the last good state (before the failing step) is written to its time directory first.
 #include "sph/case/Case.hpp"

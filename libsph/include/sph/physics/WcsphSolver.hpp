@@ -74,6 +74,8 @@ struct SPH_EXPORT WcsphSettings {
     Real minDeltaT = 1e-12;           // guard: a smaller step means the run has blown up
     Real densityMin = 0.5;            // guard: rho / rho0 must stay in [densityMin, densityMax]
     Real densityMax = 1.5;
+    int splashNeighbours = 6;         // guard: particles with fewer neighbours are splashes,
+                                      // outside the density band's scope
     bool hasDomain = false;           // guard: particles must stay in [domainMin, domainMax]
     std::vector<Real> domainMin, domainMax;
 };
