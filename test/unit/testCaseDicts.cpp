@@ -284,8 +284,9 @@ TEST(CaseDicts, FlowFilesAreAValidDamBreakWithNoUnreadKeyword)
     sph::WcsphSolver<2> solver(c, s);
     EXPECT_EQ(solver.correction().type(), c.dict("system/sphSchemes").subDict("correction").get<std::string>("type"));
     const sph::WcsphSettings& st = solver.settings();
-    EXPECT_DOUBLE_EQ(st.densityMin, 0.8);
-    EXPECT_DOUBLE_EQ(st.densityMax, 1.25);
+    EXPECT_DOUBLE_EQ(st.densityMin, 0.7);
+    EXPECT_DOUBLE_EQ(st.densityMax, 1.3);
+    EXPECT_EQ(st.splashNeighbours, 6);
     EXPECT_TRUE(st.hasDomain);
     EXPECT_DOUBLE_EQ(st.alpha, 0.02);
 

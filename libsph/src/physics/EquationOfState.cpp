@@ -1,6 +1,9 @@
 // Equation-of-state base: registry and the coefficients every model shares.
 #include "sph/physics/EquationOfState.hpp"
 
+#include <algorithm>
+#include <limits>
+
 namespace sph {
 
 EquationOfState::Registry& EquationOfState::registry()
@@ -15,7 +18,8 @@ std::unique_ptr<EquationOfState> EquationOfState::New(const Dictionary& dict, Re
 }
 
 EquationOfState::EquationOfState(const Dictionary& dict, Real rho0)
-    : rho0_(rho0), c0_(dict.get<Real>("c0")), pb_(dict.getOrDefault<Real>("backgroundPressure", 0.0))
+    : rho0_(rho0), c0_(dict.get<Real>("c0")), pb_(dict.getOrDefault<Real>("backgroundPressure", 0.0)),
+      pmin_(dict.getOrDefault<Real>("minPressure", -std::numeric_limits<Real>::infinity()))
 {
     if (!(rho0_ > 0)) dict.error("", "rho0 must be positive (constant/physicalProperties)");
     if (!(c0_ > 0)) dict.error("c0", "The speed of sound c0 must be positive");
@@ -23,7 +27,7 @@ EquationOfState::EquationOfState(const Dictionary& dict, Real rho0)
 
 void EquationOfState::pressures(std::size_t n, const Real* rho, Real* p) const
 {
-    for (std::size_t i = 0; i < n; ++i) p[i] = pressure(rho[i]);
+    for (std::size_t i = 0; i < n; ++i) p[i] = std::max(pressure(rho[i]), pmin_);
 }
 
 } // namespace sph

@@ -1,5 +1,7 @@
 #include "TaitEquationOfState.hpp"
 
+#include <algorithm>
+
 namespace sph {
 
 TaitEquationOfState::TaitEquationOfState(const Dictionary& dict, Real rho0)
@@ -11,15 +13,15 @@ TaitEquationOfState::TaitEquationOfState(const Dictionary& dict, Real rho0)
 
 void TaitEquationOfState::pressures(std::size_t n, const Real* rho, Real* p) const
 {
-    const Real inv = 1.0 / rho0(), pb = backgroundPressure();
+    const Real inv = 1.0 / rho0(), pb = backgroundPressure(), pmin = minPressure();
     if (gamma_ == 7.0) { // the common case, without pow
         for (std::size_t i = 0; i < n; ++i) {
             const Real r = rho[i] * inv, r2 = r * r, r4 = r2 * r2;
-            p[i] = B_ * (r4 * r2 * r - 1.0) + pb;
+            p[i] = std::max(B_ * (r4 * r2 * r - 1.0) + pb, pmin);
         }
         return;
     }
-    for (std::size_t i = 0; i < n; ++i) p[i] = B_ * (std::pow(rho[i] * inv, gamma_) - 1.0) + pb;
+    for (std::size_t i = 0; i < n; ++i) p[i] = std::max(B_ * (std::pow(rho[i] * inv, gamma_) - 1.0) + pb, pmin);
 }
 
 namespace {

@@ -4,6 +4,7 @@
 // Choose c0 >= 10 max|v| so that density varies by about 1% (dam break: 10 sqrt(2 g H)).
 #include "sph/physics/EquationOfState.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sph {
@@ -12,7 +13,10 @@ class TaitEquationOfState : public EquationOfState {
 public:
     TaitEquationOfState(const Dictionary& dict, Real rho0);
 
-    Real pressure(Real rho) const override { return B_ * (std::pow(rho / rho0(), gamma_) - 1.0) + backgroundPressure(); }
+    Real pressure(Real rho) const override
+    {
+        return std::max(B_ * (std::pow(rho / rho0(), gamma_) - 1.0) + backgroundPressure(), minPressure());
+    }
     Real density(Real p) const override
     {
         return rho0() * std::pow((p - backgroundPressure()) / B_ + 1.0, 1.0 / gamma_);

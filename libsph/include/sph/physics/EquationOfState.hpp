@@ -1,6 +1,6 @@
 #pragma once
 // Equations of state p(rho) of a weakly compressible fluid, selected from
-// `equationOfState { type tait; c0 44.3; gamma 7; backgroundPressure 0; }` in
+// `equationOfState { type tait; c0 44.3; gamma 7; backgroundPressure 0; minPressure 0; }` in
 // constant/physicalProperties. Solvers call the batched forms once per step.
 #include "sph/core/Dictionary.hpp"
 #include "sph/core/Export.hpp"
@@ -25,6 +25,11 @@ public:
     Real rho0() const { return rho0_; }
     Real c0() const { return c0_; }            // reference speed of sound
     Real backgroundPressure() const { return pb_; }
+    // Pressures below this are clipped to it (`minPressure`, default: no clipping). Water at
+    // atmospheric pressure cannot hold the tension that a weakly compressible fluid develops
+    // when it expands (p = -0.8 B at rho = 0.8 rho0): with minPressure 0 splashes and thin
+    // sheets do not pull themselves into pairs (the tensile instability).
+    Real minPressure() const { return pmin_; }
 
     virtual Real pressure(Real rho) const = 0;
     virtual Real density(Real p) const = 0;    // inverse, for wall particles and initial states
@@ -36,6 +41,7 @@ private:
     Real rho0_;
     Real c0_;
     Real pb_;
+    Real pmin_;
 };
 
 } // namespace sph
