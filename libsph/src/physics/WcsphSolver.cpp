@@ -130,12 +130,11 @@ template <int Dim>
 void WcsphSolver<Dim>::initialise(bool ratesFromState)
 {
     if (!s_.wall.position.empty()) sortByCell(s_.wall, radius_);
+    // The solver's own fields exist from the start (sized with the set, zero until computed).
+    for (const char* field : {"densityRate", "kernelSum"}) s_.fluid.scalar(field);
+    for (const char* field : {"fallbackLevel", "neighbours"}) s_.fluid.integer(field);
+    s_.fluid.vector("acceleration");
     // A restart reads the rates of the step that wrote the state; a new run computes them.
-    auto& a = s_.fluid.vector("acceleration");
-    auto& drho = s_.fluid.scalar("densityRate");
-    s_.fluid.integer("fallbackLevel");
-    (void)a;
-    (void)drho;
     if (!ratesFromState) evaluateRates();
     else eos_->pressures(s_.fluid.size(), s_.fluid.density.data(), s_.fluid.pressure.data());
 }
