@@ -9,23 +9,6 @@
 
 namespace sph {
 
-namespace {
-
-// A length keyword given in metres, or by default `spacings` particle spacings.
-Real lengthOrSpacings(const std::optional<Real>& value, Real spacings, Real dx,
-                      const std::string& name, const char* key)
-{
-    if (value) return *value;
-    if (!(dx > 0.0)) {
-        throw Error("Function object '" + name + "': " + key + " defaults to "
-                    + std::to_string(spacings) + " dx, but the particle spacing dx is not set"
-                    + " (give " + key + " explicitly)");
-    }
-    return spacings * dx;
-}
-
-} // namespace
-
 ColumnHeight::ColumnHeight(const std::string& name, const Dictionary& dict,
                            const FunctionObjectContext& context)
     : FunctionObjectOf(name, dict, context),
@@ -57,9 +40,9 @@ void ColumnHeight::writeRow(const FluidSystem<Dim>& s)
     if constexpr (Dim < 2) {
         throw Error("Function object '" + name() + "' (columnHeight) needs a 2D or 3D case");
     } else {
-        const Real band = lengthOrSpacings(band_, 2.0, s.dx, name(), "band");
-        const Real offset = lengthOrSpacings(frontOffset_, 0.5, s.dx, name(), "frontOffset");
-        const Real splash = lengthOrSpacings(splashDistance_, 2.0, s.dx, name(), "splashDistance");
+        const Real band = SurgeFront::lengthOrSpacings(band_, 2.0, s.dx, name(), "band");
+        const Real offset = SurgeFront::lengthOrSpacings(frontOffset_, 0.5, s.dx, name(), "frontOffset");
+        const Real splash = SurgeFront::lengthOrSpacings(splashDistance_, 2.0, s.dx, name(), "splashDistance");
         const auto& x = s.fluid.position;
         std::vector<char> inBand(x.size());
         for (std::size_t i = 0; i < x.size(); ++i) inBand[i] = x[i][0] < wallPosition_ + band;

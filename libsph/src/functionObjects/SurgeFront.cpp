@@ -10,10 +10,8 @@
 
 namespace sph {
 
-namespace {
-
 // A length keyword given in metres, or by default `spacings` particle spacings.
-Real lengthOrSpacings(const std::optional<Real>& value, Real spacings, Real dx,
+Real SurgeFront::lengthOrSpacings(const std::optional<Real>& value, Real spacings, Real dx,
                       const std::string& name, const char* key)
 {
     if (value) return *value;
@@ -24,8 +22,6 @@ Real lengthOrSpacings(const std::optional<Real>& value, Real spacings, Real dx,
     }
     return spacings * dx;
 }
-
-} // namespace
 
 SurgeFront::SurgeFront(const std::string& name, const Dictionary& dict,
                        const FunctionObjectContext& context)

@@ -30,6 +30,10 @@ namespace sph {
 
 class SurgeFront : public FunctionObjectOf<SurgeFront> {
 public:
+    // A length keyword given in metres, or by default `spacings` particle spacings (shared
+    // with columnHeight); an error naming the keyword when dx is not known.
+    static Real lengthOrSpacings(const std::optional<Real>& value, Real spacings, Real dx,
+                                 const std::string& name, const char* key);
     SurgeFront(const std::string& name, const Dictionary& dict,
                const FunctionObjectContext& context);
 
