@@ -9,6 +9,7 @@ rm -rf "$work"
 mkdir -p "$work"
 cp -r "$source/$tutorial/." "$work/"
 cd "$work"
-[ -x ./Allclean ] && ./Allclean > /dev/null 2>&1 || true
 export SPH_PROJECT_DIR=$source SPH_BUILD_DIR=$build
+# Clean what a run in the source tree left behind (outputs, a plugin's build directory).
+[ -x ./Allclean ] && ./Allclean > /dev/null 2>&1 || true
 ./Allrun "$@"

@@ -578,3 +578,63 @@ TEST(CorrectionSelection, DiscontinuityOfTheWrongDimensionIsAClearError)
 }
 
 } // namespace
+
+// ---- compact gradient operators --------------------------------------------------------------
+
+// GradientOperators give the gradient of the weights (same model, same fallback levels) for a
+// non-linear field, on a jittered block with truncated supports and an isolated particle that
+// falls back to the end of every chain; models without a compact form say so.
+template <int D>
+void expectOperatorsMatchWeights(const std::string& model)
+{
+    const int n = D == 3 ? 6 : D == 2 ? 14 : 30;
+    const Real dx = 1.0 / n;
+    auto x = block<D>(n, dx, 0.25, 3 + D);
+    x.push_back(Vec<D>::Constant(5.0)); // isolated
+    const Particles<D> s(x, dx, 1.3);
+    const auto c = correction("type " + model + ";");
+    sph::Weights<D> w;
+    c->compute(s.pairs, w);
+    sph::GradientOperators<D> ops;
+    ASSERT_TRUE(c->computeOperators(s.pairs, ops)) << model;
+    EXPECT_EQ(ops.level, w.level) << model << " " << D << "D";
+    EXPECT_EQ(ops.fallbacks, w.fallbacks) << model << " " << D << "D";
+    if (model != "none") EXPECT_GT(ops.fallbacks, 0u) << model; // the isolated particle
+
+    std::vector<Real> f(s.x.size());
+    for (std::size_t j = 0; j < s.x.size(); ++j) f[j] = std::sin(3.0 * s.x[j].sum()) + s.x[j].squaredNorm();
+    // The weights in difference form, sum_k b_k (f_j - f_i): the same as sum_k b_k f_j for the
+    // corrected models (exact for constants), the form solvers use for plain SPH.
+    std::vector<Vec<D>> fromWeights(s.x.size(), Vec<D>::Zero()), fromOperators;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+        for (auto k = s.list.offsets[i]; k < s.list.offsets[i + 1]; ++k) {
+            fromWeights[i] += w.b[std::size_t(k)] * (f[std::size_t(s.list.neighbours[std::size_t(k)])] - f[i]);
+        }
+    }
+    sph::gradient(s.pairs, ops, f, fromOperators);
+    Real scale = 0.0, worst = 0.0;
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+        scale = std::max(scale, fromWeights[i].norm());
+        worst = std::max(worst, (fromWeights[i] - fromOperators[i]).norm());
+    }
+    EXPECT_GT(scale, 1.0);
+    EXPECT_LT(worst, 1e-12 * scale) << model << " " << D << "D";
+}
+
+TEST(CorrectionOperators, MatchTheWeightsOfEveryMatrixModel)
+{
+    for (const char* model : {"none", "cspm", "kernelGradientCorrection", "fpm", "kgf"}) {
+        expectOperatorsMatchWeights<1>(model);
+        expectOperatorsMatchWeights<2>(model);
+        expectOperatorsMatchWeights<3>(model);
+    }
+}
+
+TEST(CorrectionOperators, CutModelsHaveNoCompactForm)
+{
+    const Real dx = 0.1;
+    const Particles<2> s(block<2>(8, dx, 0.1), dx, 1.3);
+    sph::GradientOperators<2> ops;
+    EXPECT_FALSE(correction("type dfpm; discontinuity { type plane; point (0.4 0.4); normal (1 0); }")
+                     ->computeOperators(s.pairs, ops));
+}

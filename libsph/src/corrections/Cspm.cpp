@@ -7,8 +7,8 @@ namespace sph {
 
 Cspm::Cspm(const Dictionary& dict) : CorrectionOf(dict), minRcond_(local::readMinRcond(dict)) {}
 
-template <int Dim, class Pairs>
-void Cspm::computeWeights(const PairData<Dim>& p, const Pairs& pairs, Weights<Dim>& w) const
+template <int Dim, class Pairs, class Out>
+void Cspm::computeWeights(const PairData<Dim>& p, const Pairs& pairs, Out& w) const
 {
     local::forEachTarget(p, [&](std::size_t i) {
         if (local::cspmWeights(p, i, pairs, minRcond_, w)) return;

@@ -15,8 +15,8 @@ class Cspm : public CorrectionOf<Cspm> {
 public:
     explicit Cspm(const Dictionary& dict);
 
-    template <int Dim, class Pairs>
-    void computeWeights(const PairData<Dim>& p, const Pairs& pairs, Weights<Dim>& w) const;
+    template <int Dim, class Pairs, class Out>
+    void computeWeights(const PairData<Dim>& p, const Pairs& pairs, Out& w) const;
 
 private:
     Real minRcond_;

@@ -4,7 +4,7 @@
 // functions psi = {W_ij, dW_ij/dx_alpha}: A_i u_i = sum_j psi_ij V_j f_j with
 //   A_i[m][0] = sum_j psi^m_ij V_j,  A_i[m][beta+1] = sum_j d_ij^beta psi^m_ij V_j,
 // so (a_ij, b_ij) = A_i^-1 psi_ij V_j. The (Dim+1)^2 system is non-dimensionalised with h_i and
-// solved by partial-pivoting LU (A_i is not symmetric). Exact values and gradients of linear
+// inverted in closed form (A_i is not symmetric). Exact values and gradients of linear
 // fields on any particle distribution, truncated supports included, as long as A_i is regular.
 // Fallback chain per particle: fpm -> cspm -> none (Weights::level 0, 1, 2), see
 // LocalApproximations.hpp for the degeneracy test.
@@ -17,8 +17,8 @@ class Fpm : public CorrectionOf<Fpm> {
 public:
     explicit Fpm(const Dictionary& dict);
 
-    template <int Dim, class Pairs>
-    void computeWeights(const PairData<Dim>& p, const Pairs& pairs, Weights<Dim>& w) const;
+    template <int Dim, class Pairs, class Out>
+    void computeWeights(const PairData<Dim>& p, const Pairs& pairs, Out& w) const;
 
 private:
     Real minRcond_;

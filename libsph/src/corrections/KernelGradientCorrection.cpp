@@ -11,9 +11,9 @@ KernelGradientCorrection::KernelGradientCorrection(const Dictionary& dict)
 {
 }
 
-template <int Dim, class Pairs>
+template <int Dim, class Pairs, class Out>
 void KernelGradientCorrection::computeWeights(const PairData<Dim>& p, const Pairs& pairs,
-                                              Weights<Dim>& w) const
+                                              Out& w) const
 {
     local::forEachTarget(p, [&](std::size_t i) {
         if (local::kernelGradientCorrectionWeights(p, i, pairs, minRcond_, w)) return;

@@ -2,7 +2,7 @@
 // `kgf`: kernel gradient free SPH, C. Huang, J.M. Lei, M.B. Liu & X.Y. Peng, IJNMF 78 (2015)
 // 691-707 (methods.md §2, methods-reference.md §1.5). As FPM with the test functions
 // psi = {W_ij, d_ij^alpha W_ij}: the moment matrix A_i = sum_j W_ij V_j (1, d_ij)(1, d_ij)^T is
-// symmetric positive semi-definite (solved by LDLT on the h_i-non-dimensionalised matrix), and no
+// symmetric positive semi-definite (inverted in closed form, non-dimensionalised with h_i), and no
 // kernel derivative is needed, so kernels without a smooth gradient are allowed. Exact values and
 // gradients of linear fields on any particle distribution while A_i is regular.
 // Fallback chain per particle (Weights::level 0, 1, 2), kernel-gradient free like KGF itself:
@@ -21,8 +21,8 @@ public:
     explicit Kgf(const Dictionary& dict);
     bool needsKernelGradient() const override { return false; }
 
-    template <int Dim, class Pairs>
-    void computeWeights(const PairData<Dim>& p, const Pairs& pairs, Weights<Dim>& w) const;
+    template <int Dim, class Pairs, class Out>
+    void computeWeights(const PairData<Dim>& p, const Pairs& pairs, Out& w) const;
 
 private:
     Real minRcond_;

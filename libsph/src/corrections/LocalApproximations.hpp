@@ -15,7 +15,7 @@
 //   - the reciprocal condition number of the non-dimensional matrix is below minRcond =
 //     1 / maxConditionNumber. It is computed exactly in the 1-norm, rcond = 1/(|A|_1 |A^-1|_1),
 //     from the inverse that the weights need anyway (cheaper and sharper than an estimate for
-//     these 2x2 ... 4x4 matrices); a decomposition with an exactly zero pivot is rejected before
+//     these 2x2 ... 4x4 matrices); a matrix with a zero or non-finite determinant is rejected before
 //     anything is divided by it. For the diagonal (CSPM-type) normalisations the matrix is
 //     diag(sum W V, m_1 .. m_Dim) and rcond = min/max of the diagonal.
 // The condition number bounds how much the weights amplify noise in f (|sum_j b_j| ~ cond / h),
@@ -23,10 +23,10 @@
 #include "sph/core/Dictionary.hpp"
 #include "sph/corrections/PairData.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace sph::local {
@@ -61,7 +61,7 @@ inline Real readMinRcond(const Dictionary& dict)
 }
 
 // Below a few thousand targets waking the thread team costs more than the loop.
-constexpr Index parallelThreshold = 4096;
+constexpr Index parallelThreshold = 1024;
 
 // body(i) for every target, OpenMP over targets (each writes only its own pair range).
 template <int Dim, class Body>
@@ -85,8 +85,12 @@ Span spanOf(const PairData<Dim>& p, std::size_t i)
 
 // Test functions psi^alpha of the gradient equations, non-dimensional (times V_j):
 // FPM and CSPM use the kernel gradient, h grad_i W_ij V_j ...
+// In GradientOperators terms psi = factor(h) * (the sum term at `column`).
 struct KernelGradientTest {
     static constexpr bool symmetric = false;
+    template <int Dim>
+    static constexpr int column = 1; // V grad W
+    static Real factor(Real h) { return h; }
     template <int Dim>
     static Vec<Dim> psi(const PairData<Dim>& p, std::size_t k, Real h)
     {
@@ -97,29 +101,27 @@ struct KernelGradientTest {
 struct KernelMomentTest {
     static constexpr bool symmetric = true;
     template <int Dim>
+    static constexpr int column = 1 + Dim; // W V d
+    static Real factor(Real h) { return 1.0 / h; }
+    template <int Dim>
     static Vec<Dim> psi(const PairData<Dim>& p, std::size_t k, Real h)
     {
         return (p.W[k] * p.V[k] / h) * p.dx[k];
     }
 };
 
-// Inverse of a small non-dimensional matrix if it is regular and rcond >= minRcond.
+// Inverse of a small non-dimensional matrix (1x1 ... 4x4) if it is regular and
+// rcond >= minRcond. Eigen's closed-form (cofactor) inverse for these fixed sizes is several times
+// cheaper than a pivoting decomposition plus a solve, and as accurate at the condition numbers
+// accepted here (its error grows like cond * eps, as the decomposition's does). A zero or
+// non-finite determinant is rejected before anything is divided by it.
 template <class Matrix>
-bool regular(const Eigen::PartialPivLU<Matrix>& lu)
-{
-    return (lu.matrixLU().diagonal().array() != 0.0).all();
-}
-template <class Matrix>
-bool regular(const Eigen::LDLT<Matrix>& ldlt)
-{
-    return ldlt.info() == Eigen::Success && (ldlt.vectorD().array() != 0.0).all();
-}
-template <class Decomposition, class Matrix>
 bool invertWellConditioned(const Matrix& A, Real minRcond, Matrix& inverse)
 {
-    const Decomposition dec(A);
-    if (!regular(dec)) return false;
-    inverse = dec.solve(Matrix::Identity());
+    Real det = 0.0;
+    bool invertible = false;
+    A.computeInverseAndDetWithCheck(inverse, det, invertible, 0.0);
+    if (!invertible || !std::isfinite(det)) return false;
     const Real normA = A.cwiseAbs().colwise().sum().maxCoeff();
     const Real normInverse = inverse.cwiseAbs().colwise().sum().maxCoeff();
     // rcond = 1 / (normA normInverse) >= minRcond; false for an infinite or NaN inverse.
@@ -140,19 +142,31 @@ void sphWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Weights
     }
 }
 
+// The same in compact form: <grad f>_i = sum_j V grad W (f_j - f_i), the difference form (equal
+// to sum_j V grad W f_j on a full support, and exact for constants everywhere); zero without
+// kernel gradients. Operators are only built on all pairs (no cut).
+template <int Dim>
+void sphWeights(const PairData<Dim>& p, std::size_t i, const AllPairs&, GradientOperators<Dim>& g)
+{
+    g.G[i].setZero();
+    if (!p.gradW.empty()) g.G[i].template block<Dim, Dim>(0, 1).setIdentity();
+}
+
 // Shepard values a = W V / sum W V and a diagonally normalised difference-form gradient
 // b^alpha_j = psi^alpha_j / sum_k psi^alpha_k d^alpha_k (cross terms dropped), the self pair
 // taking -sum_j b_j. Test = KernelGradientTest: CSPM (Chen & Beraun 1999); KernelMomentTest: the
 // same simplification of the KGF system (what CSPM is to FPM), used as KGF's first fallback.
+// The diagonal normalisation's sums: sum W V and m^alpha = sum_j psi^alpha d^alpha / h; false if
+// the neighbourhood is degenerate (see the header).
 template <class Test, int Dim, class Keep>
-bool diagonalWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond,
-                     Weights<Dim>& w)
+bool diagonalMoments(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond,
+                     Real& sum, Vec<Dim>& m)
 {
     const Span s = spanOf(p, i);
     const Real h = p.h[i];
     const Real invH = 1.0 / h;
-    Real sum = 0.0;
-    Vec<Dim> m = Vec<Dim>::Zero();
+    sum = 0.0;
+    m.setZero();
     int count = 0;
     for (std::size_t k = s.first; k < s.last; ++k) {
         if (!keep(Index(k))) continue;
@@ -164,8 +178,18 @@ bool diagonalWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Re
     if (count < Dim + 1) return false;
     const Real largest = std::max(sum, m.maxCoeff());
     const Real smallest = std::min(sum, m.minCoeff());
-    if (!(smallest > 0.0 && smallest >= minRcond * largest)) return false;
+    return smallest > 0.0 && smallest >= minRcond * largest;
+}
 
+template <class Test, int Dim, class Keep>
+bool diagonalWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond,
+                     Weights<Dim>& w)
+{
+    Real sum;
+    Vec<Dim> m;
+    if (!diagonalMoments<Test>(p, i, keep, minRcond, sum, m)) return false;
+    const Span s = spanOf(p, i);
+    const Real h = p.h[i];
     const Real invSum = 1.0 / sum;
     const Vec<Dim> scale = (m * h).cwiseInverse(); // gradient weights back in 1/length
     Vec<Dim> total = Vec<Dim>::Zero();
@@ -183,16 +207,30 @@ bool diagonalWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Re
     return true;
 }
 
-template <int Dim, class Keep>
-bool cspmWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond,
-                 Weights<Dim>& w)
+// Compact form: b = factor * term / (m h), i.e. a diagonal block at the test's column.
+template <class Test, int Dim>
+bool diagonalWeights(const PairData<Dim>& p, std::size_t i, const AllPairs& all, Real minRcond,
+                     GradientOperators<Dim>& g)
+{
+    Real sum;
+    Vec<Dim> m;
+    if (!diagonalMoments<Test>(p, i, all, minRcond, sum, m)) return false;
+    const Real h = p.h[i];
+    g.G[i].setZero();
+    g.G[i].template block<Dim, Dim>(0, Test::template column<Dim>).diagonal() =
+        (m * (h / Test::factor(h))).cwiseInverse();
+    return true;
+}
+
+template <int Dim, class Keep, class Out>
+bool cspmWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond, Out& w)
 {
     return diagonalWeights<KernelGradientTest>(p, i, keep, minRcond, w);
 }
 
-template <int Dim, class Keep>
+template <int Dim, class Keep, class Out>
 bool kgfDiagonalWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond,
-                        Weights<Dim>& w)
+                        Out& w)
 {
     return diagonalWeights<KernelMomentTest>(p, i, keep, minRcond, w);
 }
@@ -201,12 +239,13 @@ bool kgfDiagonalWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep,
 //   b_j = L_i grad_i W_ij V_j (self pair -sum), L_i = M_i^-1, M_i = sum_j V_j grad_i W_ij (x) d_ij,
 // i.e. M(alpha, beta) = sum_j V_j dW/dx_alpha d_ij^beta (dimensionless as it stands). Then
 // sum_j (f_j - f_i) b_j = L M grad f = grad f for a linear f; M^T instead would be wrong.
+// The Bonet-Lok matrix inverse L_i and sum W V; false if degenerate.
 template <int Dim, class Keep>
-bool kernelGradientCorrectionWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep,
-                                     Real minRcond, Weights<Dim>& w)
+bool kernelGradientCorrectionMatrix(const PairData<Dim>& p, std::size_t i, const Keep& keep,
+                                    Real minRcond, Mat<Dim>& L, Real& sum)
 {
     const Span s = spanOf(p, i);
-    Real sum = 0.0;
+    sum = 0.0;
     Mat<Dim> M = Mat<Dim>::Zero();
     int count = 0;
     for (std::size_t k = s.first; k < s.last; ++k) {
@@ -216,10 +255,17 @@ bool kernelGradientCorrectionWeights(const PairData<Dim>& p, std::size_t i, cons
         count += wv > 0.0 ? 1 : 0;
         M.noalias() += (p.V[k] * p.gradW[k]) * p.dx[k].transpose();
     }
-    if (count < Dim + 1) return false;
-    Mat<Dim> L;
-    if (!invertWellConditioned<Eigen::PartialPivLU<Mat<Dim>>>(M, minRcond, L)) return false;
+    return count >= Dim + 1 && invertWellConditioned(M, minRcond, L);
+}
 
+template <int Dim, class Keep>
+bool kernelGradientCorrectionWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep,
+                                     Real minRcond, Weights<Dim>& w)
+{
+    Mat<Dim> L;
+    Real sum;
+    if (!kernelGradientCorrectionMatrix(p, i, keep, minRcond, L, sum)) return false;
+    const Span s = spanOf(p, i);
     const Real invSum = 1.0 / sum;
     Vec<Dim> total = Vec<Dim>::Zero();
     for (std::size_t k = s.first; k < s.last; ++k) {
@@ -236,23 +282,29 @@ bool kernelGradientCorrectionWeights(const PairData<Dim>& p, std::size_t i, cons
     return true;
 }
 
-// The full first-order system (FPM with KernelGradientTest and LU; KGF with KernelMomentTest
-// and LDLT): rows are the test functions psi~ = (W V, psi~^alpha), columns the linear basis
-// (1, d_ij / h); A~ (f_i, h grad f_i) = sum_j psi~_j f_j, so (a_j, h b_j) = A~^-1 psi~_j.
-// No difference form: the self pair enters through psi~ like every other pair.
-template <class Test, template <class> class Decomposition, int Dim, class Keep>
-bool linearSystemWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond,
-                         Weights<Dim>& w)
+// Compact form: <grad f>_i = L_i sum_j V grad W (f_j - f_i).
+template <int Dim>
+bool kernelGradientCorrectionWeights(const PairData<Dim>& p, std::size_t i, const AllPairs& all,
+                                     Real minRcond, GradientOperators<Dim>& g)
+{
+    Mat<Dim> L;
+    Real sum;
+    if (!kernelGradientCorrectionMatrix(p, i, all, minRcond, L, sum)) return false;
+    g.G[i].setZero();
+    g.G[i].template block<Dim, Dim>(0, 1) = L;
+    return true;
+}
+
+// The full first-order system (FPM with KernelGradientTest, KGF with KernelMomentTest): rows are
+// the test functions psi~ = (W V, psi~^alpha), columns the linear basis (1, d_ij / h);
+// A~ (f_i, h grad f_i) = sum_j psi~_j f_j. Returns the inverse of A~, false if degenerate.
+template <class Test, int Dim, class Keep>
+bool linearSystemInverse(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond,
+                         MatP<Dim>& inverse)
 {
     const Span s = spanOf(p, i);
     const Real h = p.h[i];
     const Real invH = 1.0 / h;
-    auto psiOf = [&](std::size_t k) {
-        VecP<Dim> psi;
-        psi[0] = p.W[k] * p.V[k];
-        psi.template tail<Dim>() = Test::psi(p, k, h);
-        return psi;
-    };
     MatP<Dim> A = MatP<Dim>::Zero();
     int count = 0;
     for (std::size_t k = s.first; k < s.last; ++k) {
@@ -265,43 +317,70 @@ bool linearSystemWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep
         if constexpr (Test::symmetric) {
             A.noalias() += wv * (basis * basis.transpose()); // exactly symmetric
         } else {
-            A.noalias() += psiOf(k) * basis.transpose();
+            VecP<Dim> psi;
+            psi[0] = wv;
+            psi.template tail<Dim>() = Test::psi(p, k, h);
+            A.noalias() += psi * basis.transpose();
         }
     }
-    if (count < Dim + 1) return false;
-    MatP<Dim> inverse;
-    if (!invertWellConditioned<Decomposition<MatP<Dim>>>(A, minRcond, inverse)) return false;
+    return count >= Dim + 1 && invertWellConditioned(A, minRcond, inverse);
+}
 
+// Weights (a_j, h b_j) = A~^-1 psi~_j. No difference form: the self pair enters through psi~ like
+// every other pair.
+template <class Test, int Dim, class Keep>
+bool linearSystemWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond,
+                         Weights<Dim>& w)
+{
+    MatP<Dim> inverse;
+    if (!linearSystemInverse<Test>(p, i, keep, minRcond, inverse)) return false;
+    const Span s = spanOf(p, i);
+    const Real h = p.h[i];
+    const Real invH = 1.0 / h;
     for (std::size_t k = s.first; k < s.last; ++k) {
         if (!keep(Index(k))) {
             w.a[k] = 0.0;
             w.b[k].setZero();
             continue;
         }
-        const VecP<Dim> c = inverse * psiOf(k);
+        VecP<Dim> psi;
+        psi[0] = p.W[k] * p.V[k];
+        psi.template tail<Dim>() = Test::psi(p, k, h);
+        const VecP<Dim> c = inverse * psi;
         w.a[k] = c[0];
         w.b[k] = c.template tail<Dim>() * invH;
     }
     return true;
 }
 
-template <class Matrix>
-using PartialPivLU = Eigen::PartialPivLU<Matrix>;
-template <class Matrix>
-using LDLT = Eigen::LDLT<Matrix>;
-
-template <int Dim, class Keep>
-bool fpmWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond,
-                Weights<Dim>& w)
+// Compact form. The difference form gives the same gradient, because A~'s first column is
+// sum_j psi~_j: A~^-1 sum_j psi~_j (f_j - f_i) = (f_i, h grad f_i) - f_i e_0. With
+// psi~ = (W V, factor * term): grad f = inv[1:, 0] s_0 / h + inv[1:, 1:] factor s_term / h.
+template <class Test, int Dim>
+bool linearSystemWeights(const PairData<Dim>& p, std::size_t i, const AllPairs& all, Real minRcond,
+                         GradientOperators<Dim>& g)
 {
-    return linearSystemWeights<KernelGradientTest, PartialPivLU>(p, i, keep, minRcond, w);
+    MatP<Dim> inverse;
+    if (!linearSystemInverse<Test>(p, i, all, minRcond, inverse)) return false;
+    const Real h = p.h[i];
+    auto& G = g.G[i];
+    G.setZero();
+    G.col(0) = inverse.template block<Dim, 1>(1, 0) / h;
+    G.template block<Dim, Dim>(0, Test::template column<Dim>) =
+        inverse.template block<Dim, Dim>(1, 1) * (Test::factor(h) / h);
+    return true;
 }
 
-template <int Dim, class Keep>
-bool kgfWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond,
-                Weights<Dim>& w)
+template <int Dim, class Keep, class Out>
+bool fpmWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond, Out& w)
 {
-    return linearSystemWeights<KernelMomentTest, LDLT>(p, i, keep, minRcond, w);
+    return linearSystemWeights<KernelGradientTest>(p, i, keep, minRcond, w);
+}
+
+template <int Dim, class Keep, class Out>
+bool kgfWeights(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond, Out& w)
+{
+    return linearSystemWeights<KernelMomentTest>(p, i, keep, minRcond, w);
 }
 
 } // namespace sph::local

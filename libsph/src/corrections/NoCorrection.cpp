@@ -7,9 +7,9 @@ namespace sph {
 
 NoCorrection::NoCorrection(const Dictionary& dict) : CorrectionOf(dict) {}
 
-template <int Dim, class Pairs>
+template <int Dim, class Pairs, class Out>
 void NoCorrection::computeWeights(const PairData<Dim>& p, const Pairs& pairs,
-                                  Weights<Dim>& w) const
+                                  Out& w) const
 {
     local::forEachTarget(p, [&](std::size_t i) { local::sphWeights(p, i, pairs, w); });
 }

@@ -13,8 +13,8 @@ public:
     explicit NoCorrection(const Dictionary& dict);
     bool usesMatrices() const override { return false; }
 
-    template <int Dim, class Pairs>
-    void computeWeights(const PairData<Dim>& p, const Pairs& pairs, Weights<Dim>& w) const;
+    template <int Dim, class Pairs, class Out>
+    void computeWeights(const PairData<Dim>& p, const Pairs& pairs, Out& w) const;
 };
 
 } // namespace sph

@@ -38,7 +38,10 @@ Index findSelf(const NeighbourList& list, std::size_t i)
 
 } // namespace
 
-void evaluateKernel(const Kernel& kernel, std::size_t n, const Real* r, const Real* h, Real* W, Real* dWdr)
+namespace {
+// body(first, count) on one contiguous block of [0, n) per OpenMP thread.
+template <class Body>
+void inThreadBlocks(std::size_t n, const Body& body)
 {
 #pragma omp parallel if (Index(n) >= parallelThreshold)
     {
@@ -49,8 +52,23 @@ void evaluateKernel(const Kernel& kernel, std::size_t n, const Real* r, const Re
         first = n * t / threads;
         count = n * (t + 1) / threads - first;
 #endif
-        kernel.evaluate(count, r + first, h + first, W ? W + first : nullptr, dWdr ? dWdr + first : nullptr);
+        body(first, count);
     }
+}
+} // namespace
+
+void evaluateKernel(const Kernel& kernel, std::size_t n, const Real* r, const Real* h, Real* W, Real* dWdr)
+{
+    inThreadBlocks(n, [&](std::size_t first, std::size_t count) {
+        kernel.evaluate(count, r + first, h + first, W ? W + first : nullptr, dWdr ? dWdr + first : nullptr);
+    });
+}
+
+void evaluateKernel(const Kernel& kernel, std::size_t n, const Real* r, Real h, Real* W, Real* dWdr)
+{
+    inThreadBlocks(n, [&](std::size_t first, std::size_t count) {
+        kernel.evaluateUniform(count, r + first, h, W ? W + first : nullptr, dWdr ? dWdr + first : nullptr);
+    });
 }
 
 template <int Dim>
@@ -201,6 +219,30 @@ void divergence(const NeighbourList& list, const Weights<Dim>& w, const std::vec
     }
 }
 
+template <int Dim>
+void gradient(const PairData<Dim>& p, const GradientOperators<Dim>& ops, const std::vector<Real>& f,
+              std::vector<Vec<Dim>>& out)
+{
+    const NeighbourList& list = *p.list;
+    checkField(list, f.size(), p.W.size(), "gradient");
+    if (ops.G.size() != list.size() || p.gradW.size() != p.W.size()) {
+        throw Error("gradient: the operators or the kernel gradients do not match the pair data");
+    }
+    const Index n = Index(list.size());
+    out.resize(list.size());
+#pragma omp parallel for schedule(static) if (n >= parallelThreshold)
+    for (Index i = 0; i < n; ++i) {
+        const std::size_t ii = std::size_t(i);
+        typename GradientOperators<Dim>::Sums s = GradientOperators<Dim>::Sums::Zero();
+        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+            const std::size_t kk = std::size_t(k);
+            const Real df = f[std::size_t(list.neighbours[kk])] - f[ii];
+            s += df * GradientOperators<Dim>::terms(p.W[kk], p.V[kk], p.gradW[kk], p.dx[kk]);
+        }
+        out[ii] = ops.G[ii] * s;
+    }
+}
+
 template SPH_EXPORT void buildPairData<1>(const Kernel&, const std::vector<Vec<1>>&,
                                           const std::vector<Real>&, const std::vector<Real>&,
                                           const NeighbourList&, PairSmoothing, bool, PairData<1>&);
@@ -228,5 +270,11 @@ template SPH_EXPORT void divergence<2>(const NeighbourList&, const Weights<2>&,
                                        const std::vector<Vec<2>>&, std::vector<Real>&);
 template SPH_EXPORT void divergence<3>(const NeighbourList&, const Weights<3>&,
                                        const std::vector<Vec<3>>&, std::vector<Real>&);
+template SPH_EXPORT void gradient<1>(const PairData<1>&, const GradientOperators<1>&,
+                                     const std::vector<Real>&, std::vector<Vec<1>>&);
+template SPH_EXPORT void gradient<2>(const PairData<2>&, const GradientOperators<2>&,
+                                     const std::vector<Real>&, std::vector<Vec<2>>&);
+template SPH_EXPORT void gradient<3>(const PairData<3>&, const GradientOperators<3>&,
+                                     const std::vector<Real>&, std::vector<Vec<3>>&);
 
 } // namespace sph

@@ -52,18 +52,20 @@ Real SurgeFront::outermost(const std::vector<Vec<Dim>>& x, int axis,
     const auto lower = [&](std::int32_t a, std::int32_t b) { return x[a][axis] < x[b][axis]; };
     std::make_heap(heap.begin(), heap.end(), lower);
 
-    CellGrid<Dim> grid;
-    if (splashDistance > 0.0 && !heap.empty()) grid.build(x, splashDistance);
-    NeighbourList near;
-    std::vector<Vec<Dim>> target(1);
+    // Candidates from the outermost inwards; an isolated one (no other particle within
+    // splashDistance) is a splash. A scan per candidate: only the few outermost are tested, so
+    // this is cheaper than a neighbour grid of all particles every step.
+    const Real d2 = splashDistance * splashDistance;
     while (!heap.empty()) {
         std::pop_heap(heap.begin(), heap.end(), lower);
         const std::int32_t i = heap.back();
         heap.pop_back();
         if (splashDistance > 0.0) {
-            target[0] = x[i];
-            findNeighbours(grid, x, target, splashDistance, near);
-            if (near.count(0) < 2) continue; // itself only: an isolated splash particle
+            bool near = false;
+            for (std::size_t j = 0; j < x.size() && !near; ++j) {
+                near = std::int32_t(j) != i && (x[j] - x[i]).squaredNorm() < d2;
+            }
+            if (!near) continue; // an isolated splash particle
         }
         return x[i][axis];
     }

@@ -198,7 +198,10 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
             throw Error(ss.str());
         }
         for (auto& fo : functions) fo->execute(s);
-        if (landed) writeState(s); // an output time, or the end time
+        if (landed) {
+            writeState(s); // an output time, or the end time
+            solver.requestNeighbourRebuild(); // a restart from here searches afresh too
+        }
         if (s.time >= nextLog || landed) {
             const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
             const double remaining = elapsed * (time.endTime() - s.time) / std::max(s.time - t0, 1e-300);
@@ -211,10 +214,11 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     }
     summary.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
     summary.particleSteps = Real(nParticles) * Real(summary.steps);
-    std::printf("End: %lld steps in %s: %.3g particle-steps/s, %.3g interactions/s; fallbacks at the end: %d\n",
+    std::printf("End: %lld steps in %s: %.3g particle-steps/s, %.3g interactions/s; %zu neighbour searches;"
+                " fallbacks at the end: %d\n",
                 static_cast<long long>(summary.steps), formatSeconds(summary.wallSeconds).c_str(),
                 summary.particleSteps / std::max(summary.wallSeconds, 1e-300),
-                summary.interactions / std::max(summary.wallSeconds, 1e-300), [&] {
+                summary.interactions / std::max(summary.wallSeconds, 1e-300), solver.neighbourRebuilds(), [&] {
                     int n = 0;
                     for (int l : s.fluid.integer("fallbackLevel")) n += l > 0;
                     return n;

@@ -18,7 +18,7 @@ namespace sph {
 
 namespace {
 
-constexpr Index parallelThreshold = 2048;
+constexpr Index parallelThreshold = 1024;
 
 void readSettings(Case& c, WcsphSettings& st, Real& rho0, Real& mu)
 {
@@ -58,6 +58,11 @@ void readSettings(Case& c, WcsphSettings& st, Real& rho0, Real& mu)
 
     if (!c.has("system/sphSolution")) return;
     const Dictionary& sol = c.dict("system/sphSolution");
+    if (const Dictionary* d = sol.findSubDict("neighbourSearch")) {
+        st.skin = d->getOrDefault<Real>("skin", st.skin);
+        if (!(st.skin >= 0 && st.skin <= 2)) d->error("skin", "skin must be in [0, 2] (units of h)");
+        d->checkUnknownKeys({});
+    }
     if (const Dictionary* d = sol.findSubDict("timeStep")) {
         st.cfl = d->getOrDefault<Real>("cfl", st.cfl);
         st.viscousNumber = d->getOrDefault<Real>("viscousNumber", st.viscousNumber);
@@ -101,6 +106,14 @@ void dispatchBool(bool b, F&& f)
     else f(std::false_type{});
 }
 
+template <class F>
+void dispatchGradient(int mode, F&& f)
+{
+    if (mode == 2) f(std::integral_constant<int, 2>{});
+    else if (mode == 1) f(std::integral_constant<int, 1>{});
+    else f(std::integral_constant<int, 0>{});
+}
+
 } // namespace
 
 template <int Dim>
@@ -119,6 +132,7 @@ WcsphSolver<Dim>::WcsphSolver(Case& c, FluidSystem<Dim>& system) : s_(system)
     if (!(s_.dx > 0)) throw Error("The particle spacing dx is not set (system/particleDict dx)");
     h_ = kernel_->hOverDx() * s_.dx;
     radius_ = kernel_->radius(h_);
+    skin_ = settings_.skin * h_;
     s_.fluid.h.assign(s_.fluid.size(), h_);
     s_.wall.h.assign(s_.wall.size(), h_);
 }
@@ -129,7 +143,8 @@ WcsphSolver<Dim>::~WcsphSolver() = default;
 template <int Dim>
 void WcsphSolver<Dim>::initialise(bool ratesFromState)
 {
-    if (!s_.wall.position.empty()) sortByCell(s_.wall, radius_);
+    if (!s_.wall.position.empty()) sortByCell(s_.wall, radius_ + skin_);
+    rebuild_ = true;
     // The solver's own fields exist from the start (sized with the set, zero until computed).
     for (const char* field : {"densityRate", "kernelSum"}) s_.fluid.scalar(field);
     for (const char* field : {"fallbackLevel", "neighbours"}) s_.fluid.integer(field);
@@ -220,15 +235,8 @@ void WcsphSolver<Dim>::prepare()
     auto& w = s_.wall;
     const std::size_t nf = f.size(), nw = w.size(), n = nf + nw;
 
-    // Neighbours: fluid targets against fluid and wall sources; wall targets (for the wall
-    // pressure) against the same grid, keeping fluid sources only.
-    sortByCell(f, radius_);
-    x_.resize(n);
-    std::copy(f.position.begin(), f.position.end(), x_.begin());
-    std::copy(w.position.begin(), w.position.end(), x_.begin() + Index(nf));
-    grid_.build(x_, radius_);
-    findNeighbours(grid_, x_, f.position, radius_, fluidList_);
-    if (nw > 0) findNeighbours(grid_, x_, w.position, radius_, wallList_);
+    if (needsRebuild()) rebuildNeighbours();
+    else std::copy(f.position.begin(), f.position.end(), x_.begin());
 
     eos_->pressures(nf, f.density.data(), f.pressure.data());
     rho_.resize(n);
@@ -246,11 +254,64 @@ void WcsphSolver<Dim>::prepare()
     corrected_ = correction_->usesMatrices()
                  && (settings_.correctDivergence || settings_.correctDensityGradient || settings_.correctPressureGradient);
     if (corrected_) {
-        correction_->compute(pairs_, weights_);
-        std::copy(weights_.level.begin(), weights_.level.end(), level.begin());
+        // The compact operators when the model has them (no per-pair weights to store and read),
+        // else the weights (discontinuity-aware models, plugins).
+        operators_ = correction_->computeOperators(pairs_, ops_);
+        if (!operators_) correction_->compute(pairs_, weights_);
+        const std::vector<int>& l = operators_ ? ops_.level : weights_.level;
+        std::copy(l.begin(), l.end(), level.begin());
     } else {
         std::fill(level.begin(), level.end(), 0);
     }
+}
+
+template <int Dim>
+bool WcsphSolver<Dim>::needsRebuild() const
+{
+    const auto& x = s_.fluid.position;
+    if (rebuild_ || xSearched_.size() != x.size() || x_.size() != x.size() + s_.wall.size()) return true;
+    // A pair can have come closer than the radius only if a particle moved more than skin / 2
+    // (fluid-fluid) or skin (fluid-wall; walls are fixed).
+    Real moved2 = 0.0;
+    const Index nf = Index(x.size());
+#pragma omp parallel for reduction(max : moved2) schedule(static) if (nf >= parallelThreshold)
+    for (Index i = 0; i < nf; ++i) moved2 = std::max(moved2, (x[std::size_t(i)] - xSearched_[std::size_t(i)]).squaredNorm());
+    return 4.0 * moved2 >= skin_ * skin_;
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::rebuildNeighbours()
+{
+    // Fluid targets against fluid and wall sources; wall targets (for the wall pressure) against
+    // the same grid, keeping fluid sources only. Sorting by cell keeps the pair loops' memory
+    // access local; the order only changes here.
+    auto& f = s_.fluid;
+    auto& w = s_.wall;
+    const std::size_t nf = f.size(), nw = w.size();
+    const Real reach = radius_ + skin_;
+    sortByCell(f, reach);
+    x_.resize(nf + nw);
+    std::copy(f.position.begin(), f.position.end(), x_.begin());
+    std::copy(w.position.begin(), w.position.end(), x_.begin() + Index(nf));
+    grid_.build(x_, reach);
+    findNeighbours(grid_, x_, f.position, reach, verletFluid_);
+    if (nw > 0) {
+        findNeighbours(grid_, x_, w.position, reach, wallList_);
+        // Keep the fluid sources (ascending indices: fluid come first in each row).
+        Index out = 0;
+        for (std::size_t i = 0; i < nw; ++i) {
+            const Index first = wallList_.offsets[i], last = wallList_.offsets[i + 1];
+            wallList_.offsets[i] = out;
+            for (Index k = first; k < last && std::size_t(wallList_.neighbours[std::size_t(k)]) < nf; ++k) {
+                wallList_.neighbours[std::size_t(out++)] = wallList_.neighbours[std::size_t(k)];
+            }
+        }
+        wallList_.offsets[nw] = out;
+        wallList_.neighbours.resize(std::size_t(out));
+    }
+    xSearched_ = f.position;
+    rebuild_ = false;
+    ++rebuilds_;
 }
 
 template <int Dim>
@@ -263,7 +324,7 @@ void WcsphSolver<Dim>::momentum()
         dispatchBool(settings_.mu > 0, [&](auto L) {
             dispatchBool(walls, [&](auto Wl) {
                 dispatchBool(gravity, [&](auto G) {
-                    dispatchBool(corrected_ && settings_.correctDensityGradient, [&](auto C) {
+                    dispatchGradient(gradientMode(settings_.correctDensityGradient), [&](auto C) {
                         dispatchBool(gradient, [&](auto D) {
                             momentumPass<decltype(A)::value, decltype(L)::value, decltype(Wl)::value,
                                          decltype(G)::value, decltype(C)::value, decltype(D)::value>();
@@ -274,7 +335,8 @@ void WcsphSolver<Dim>::momentum()
         });
     });
     if (surface_) {
-        surface_->addAcceleration(s_, pairs_, corrected_ ? &weights_ : nullptr, s_.fluid.vector("acceleration"));
+        surface_->addAcceleration(s_, pairs_, corrected_ && !operators_ ? &weights_ : nullptr,
+                                  s_.fluid.vector("acceleration"));
     }
 }
 
@@ -285,7 +347,7 @@ void WcsphSolver<Dim>::continuity()
     const bool walls = s_.wall.size() > 0;
     dispatchBool(diffusion, [&](auto D) {
         dispatchBool(walls, [&](auto Wl) {
-            dispatchBool(corrected_ && settings_.correctDivergence, [&](auto C) {
+            dispatchGradient(gradientMode(settings_.correctDivergence), [&](auto C) {
                 continuityPass<decltype(D)::value, decltype(Wl)::value, decltype(C)::value>();
             });
         });
@@ -302,20 +364,19 @@ void WcsphSolver<Dim>::wallPressure()
     auto& w = s_.wall;
     const std::size_t nf = f.size(), nw = w.size();
     const std::size_t np = wallList_.pairs();
-    r_.resize(np);
-    hPair_.assign(np, h_);
-    dWdr_.resize(np); // holds W here
+    wallR_.resize(np);
+    wallW_.resize(np);
     const Index nwi = Index(nw);
 #pragma omp parallel for schedule(static) if (nwi >= parallelThreshold)
     for (Index i = 0; i < nwi; ++i) {
         const Vec<Dim> xw = w.position[std::size_t(i)];
         for (Index k = wallList_.offsets[std::size_t(i)]; k < wallList_.offsets[std::size_t(i) + 1]; ++k) {
             const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
-            // Wall sources get a distance beyond the support so that their weight is zero.
-            r_[std::size_t(k)] = j < nf ? (xw - x_[j]).norm() : 2.0 * radius_;
+            // Fluid sources only; candidates beyond the radius (the skin) get W = 0.
+            wallR_[std::size_t(k)] = (xw - x_[j]).norm();
         }
     }
-    evaluateKernel(*kernel_, np, r_.data(), hPair_.data(), dWdr_.data(), nullptr);
+    evaluateKernel(*kernel_, np, wallR_.data(), h_, wallW_.data(), nullptr);
     const Vec<Dim> g = s_.gravity;
 #pragma omp parallel for schedule(static) if (nwi >= parallelThreshold)
     for (Index i = 0; i < nwi; ++i) {
@@ -325,8 +386,7 @@ void WcsphSolver<Dim>::wallPressure()
         Vec<Dim> sumRhoX = Vec<Dim>::Zero(), sumV = Vec<Dim>::Zero();
         for (Index k = wallList_.offsets[iw]; k < wallList_.offsets[iw + 1]; ++k) {
             const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
-            if (j >= nf) continue;
-            const Real W = dWdr_[std::size_t(k)];
+            const Real W = wallW_[std::size_t(k)];
             sumW += W;
             sumP += p_[j] * W;
             sumRhoX += (rho_[j] * W) * (xw - x_[j]);
@@ -355,73 +415,98 @@ void WcsphSolver<Dim>::wallPressure()
 template <int Dim>
 void WcsphSolver<Dim>::buildPairs()
 {
+    // The candidates of the Verlet list within the kernel radius become this step's pairs
+    // (a count pass, a prefix sum, a fill pass), with their geometry and volumes.
     const auto& f = s_.fluid;
     const std::size_t nf = f.size();
-    const std::size_t np = fluidList_.pairs();
+    const Index nfi = Index(nf);
+    const Real radius2 = radius_ * radius_;
+    auto& offsets = fluidList_.offsets;
+    offsets.resize(nf + 1);
+    offsets[0] = 0;
+#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
+    for (Index i = 0; i < nfi; ++i) {
+        const std::size_t ii = std::size_t(i);
+        const Vec<Dim> xi = x_[ii];
+        Index count = 0;
+        for (Index k = verletFluid_.offsets[ii]; k < verletFluid_.offsets[ii + 1]; ++k) {
+            count += (x_[std::size_t(verletFluid_.neighbours[std::size_t(k)])] - xi).squaredNorm() < radius2;
+        }
+        offsets[ii + 1] = count;
+    }
+    for (std::size_t i = 0; i < nf; ++i) offsets[i + 1] += offsets[i];
+    const std::size_t np = std::size_t(offsets[nf]);
+    fluidList_.neighbours.resize(np);
     pairs_.list = &fluidList_;
     pairs_.x.assign(f.position.begin(), f.position.end());
-    pairs_.h.assign(nf, h_);
+    pairs_.h.resize(nf, h_);
     pairs_.self.resize(nf);
     pairs_.dx.resize(np);
     pairs_.W.resize(np);
     pairs_.V.resize(np);
     pairs_.gradW.resize(np);
     r_.resize(np);
-    hPair_.assign(np, h_);
     dWdr_.resize(np);
-    const Index nfi = Index(nf);
 #pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
         const std::size_t ii = std::size_t(i);
         const Vec<Dim> xi = x_[ii];
         pairs_.self[ii] = -1;
-        for (Index k = fluidList_.offsets[ii]; k < fluidList_.offsets[ii + 1]; ++k) {
-            const std::size_t kk = std::size_t(k);
-            const std::size_t j = std::size_t(fluidList_.neighbours[kk]);
+        std::size_t kk = std::size_t(offsets[ii]);
+        for (Index c = verletFluid_.offsets[ii]; c < verletFluid_.offsets[ii + 1]; ++c) {
+            const std::int32_t jj = verletFluid_.neighbours[std::size_t(c)];
+            const std::size_t j = std::size_t(jj);
             const Vec<Dim> d = x_[j] - xi;
+            const Real r2 = d.squaredNorm();
+            if (!(r2 < radius2)) continue;
+            fluidList_.neighbours[kk] = jj;
             pairs_.dx[kk] = d;
             pairs_.V[kk] = m_[j] / rho_[j];
-            r_[kk] = d.norm();
-            if (j == ii) pairs_.self[ii] = k;
+            r_[kk] = std::sqrt(r2);
+            if (j == ii) pairs_.self[ii] = Index(kk);
+            ++kk;
         }
     }
-    evaluateKernel(*kernel_, np, r_.data(), hPair_.data(), pairs_.W.data(), dWdr_.data());
-    const Index npi = Index(np);
-#pragma omp parallel for schedule(static) if (npi >= parallelThreshold)
-    for (Index k = 0; k < npi; ++k) {
-        const std::size_t kk = std::size_t(k);
-        const Real r = r_[kk];
-        // grad_i W_ij = W'(r) (x_i - x_j) / r = -W'(r) d_ij / r
-        pairs_.gradW[kk] = r > 0 ? Vec<Dim>((-dWdr_[kk] / r) * pairs_.dx[kk]) : Vec<Dim>::Zero();
-    }
-    // Kernel sum sum_j W_ij V_j: about 1 in the bulk, about 0.5 at a free surface, small for
-    // splash particles (field `kernelSum`), and the neighbour count (field `neighbours`, self and
-    // walls included) that the density guard uses to tell splashes from the bulk.
+    evaluateKernel(*kernel_, np, r_.data(), h_, pairs_.W.data(), dWdr_.data());
+    // grad_i W_ij = W'(r) (x_i - x_j) / r = -W'(r) d_ij / r; in the same pass the kernel sum
+    // sum_j W_ij V_j (about 1 in the bulk, about 0.5 at a free surface, small for splash
+    // particles: field `kernelSum`) and the neighbour count (field `neighbours`, self and walls
+    // included) that the density guard uses to tell splashes from the bulk.
     auto& kernelSum = s_.fluid.scalar("kernelSum");
     auto& neighbours = s_.fluid.integer("neighbours");
 #pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
         const std::size_t ii = std::size_t(i);
         Real sum = 0.0;
-        for (Index k = fluidList_.offsets[ii]; k < fluidList_.offsets[ii + 1]; ++k) {
-            sum += pairs_.W[std::size_t(k)] * pairs_.V[std::size_t(k)];
+        for (Index k = offsets[ii]; k < offsets[ii + 1]; ++k) {
+            const std::size_t kk = std::size_t(k);
+            const Real r = r_[kk];
+            pairs_.gradW[kk] = r > 0 ? Vec<Dim>((-dWdr_[kk] / r) * pairs_.dx[kk]) : Vec<Dim>::Zero();
+            sum += pairs_.W[kk] * pairs_.V[kk];
         }
         kernelSum[ii] = sum;
-        neighbours[ii] = int(fluidList_.count(ii));
+        neighbours[ii] = int(offsets[ii + 1] - offsets[ii]);
     }
+}
+
+template <int Dim>
+int WcsphSolver<Dim>::gradientMode(bool correctedTerm) const
+{
+    if (!corrected_ || !correctedTerm) return Plain;
+    return operators_ ? Operators : PairWeights;
 }
 
 // The gradient weight of pair k: the correction's b_k, or plain SPH V_j grad_i W_ij.
 template <int Dim>
-template <bool Corrected>
+template <int Grad>
 inline Vec<Dim> WcsphSolver<Dim>::gradientWeight(std::size_t k) const
 {
-    if constexpr (Corrected) return weights_.b[k];
+    if constexpr (Grad == PairWeights) return weights_.b[k];
     else return pairs_.V[k] * pairs_.gradW[k];
 }
 
 template <int Dim>
-template <bool Artificial, bool Laminar, bool Walls, bool Gravity, bool Corrected, bool DensityGradient>
+template <bool Artificial, bool Laminar, bool Walls, bool Gravity, int Grad, bool DensityGradient>
 void WcsphSolver<Dim>::momentumPass()
 {
     auto& f = s_.fluid;
@@ -437,7 +522,12 @@ void WcsphSolver<Dim>::momentumPass()
     const Real twoMu = 2.0 * settings_.mu;
     const Real alpha = settings_.alpha;
     const Vec<Dim> g = s_.gravity;
-    const bool correctedP = settings_.correctPressureGradient && corrected_;
+    const int pressureMode = gradientMode(settings_.correctPressureGradient);
+    const bool correctedP = pressureMode != Plain;
+    const bool operatorP = pressureMode == Operators;
+    const auto& W = pairs_.W;
+    const auto& V = pairs_.V;
+    using Ops = GradientOperators<Dim>;
     if constexpr (DensityGradient) gradRho_.resize(nf);
 
 #pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
@@ -447,6 +537,7 @@ void WcsphSolver<Dim>::momentumPass()
         const Real pOverRho2 = pi / (rhoi * rhoi);
         const Vec<Dim> vi = v_[ii];
         Vec<Dim> a = Vec<Dim>::Zero(), gradP = Vec<Dim>::Zero(), gradRho = Vec<Dim>::Zero();
+        typename Ops::Sums sumRho = Ops::Sums::Zero(), sumP = Ops::Sums::Zero();
         for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
             const std::size_t kk = std::size_t(k);
             const std::size_t j = std::size_t(list.neighbours[kk]);
@@ -454,8 +545,12 @@ void WcsphSolver<Dim>::momentumPass()
             const Vec<Dim> gw = gradW[kk];
             const Real rhoj = rho_[j], mj = m_[j];
             // delta-SPH's renormalised density gradient, sum_j B_ij (rho_j - rho_i).
-            if constexpr (DensityGradient) gradRho += (rhoj - rhoi) * gradientWeight<Corrected>(kk);
-            if (correctedP) gradP += (p_[j] - pi) * weights_.b[kk];
+            if constexpr (DensityGradient) {
+                if constexpr (Grad == Operators) sumRho += (rhoj - rhoi) * Ops::terms(W[kk], V[kk], gw, dx[kk]);
+                else gradRho += (rhoj - rhoi) * gradientWeight<Grad>(kk);
+            }
+            if (operatorP) sumP += (p_[j] - pi) * Ops::terms(W[kk], V[kk], gw, dx[kk]);
+            else if (correctedP) gradP += (p_[j] - pi) * weights_.b[kk];
             else a -= (mj * (pOverRho2 + p_[j] / (rhoj * rhoj))) * gw;
             if constexpr (Artificial || Laminar) {
                 const Vec<Dim> d = dx[kk]; // x_j - x_i
@@ -479,15 +574,19 @@ void WcsphSolver<Dim>::momentumPass()
                 }
             }
         }
+        if (operatorP) gradP = ops_.G[ii] * sumP;
         if (correctedP) a -= gradP / rhoi;
         if constexpr (Gravity) a += g;
         acc[ii] = a;
-        if constexpr (DensityGradient) gradRho_[ii] = gradRho;
+        if constexpr (DensityGradient) {
+            if constexpr (Grad == Operators) gradRho = ops_.G[ii] * sumRho;
+            gradRho_[ii] = gradRho;
+        }
     }
 }
 
 template <int Dim>
-template <bool Diffusion, bool Walls, bool Corrected>
+template <bool Diffusion, bool Walls, int Grad>
 void WcsphSolver<Dim>::continuityPass()
 {
     auto& f = s_.fluid;
@@ -501,6 +600,9 @@ void WcsphSolver<Dim>::continuityPass()
     const Real eta2 = 0.01 * h_ * h_;
     const Real diffusionCoefficient = settings_.delta * h_ * eos_->c0();
     const bool deltaSph = settings_.diffusion == WcsphSettings::Diffusion::DeltaSph;
+    using Ops = GradientOperators<Dim>;
+    using SumsOfVelocity = Eigen::Matrix<Real, Ops::columns, Dim>;
+    const auto& W = pairs_.W;
 
 #pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
@@ -508,11 +610,16 @@ void WcsphSolver<Dim>::continuityPass()
         const Real rhoi = rho_[ii];
         const Vec<Dim> vi = v_[ii];
         Real divV = 0.0, diffusion = 0.0;
+        SumsOfVelocity sumV = SumsOfVelocity::Zero(); // operators: the pair sums of each v component
         for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
             const std::size_t kk = std::size_t(k);
             const std::size_t j = std::size_t(list.neighbours[kk]);
             if (j == ii) continue;
-            divV += gradientWeight<Corrected>(kk).dot(v_[j] - vi);
+            if constexpr (Grad == Operators) {
+                sumV.noalias() += Ops::terms(W[kk], V[kk], gradW[kk], dx[kk]) * (v_[j] - vi).transpose();
+            } else {
+                divV += gradientWeight<Grad>(kk).dot(v_[j] - vi);
+            }
             if constexpr (Diffusion) {
                 if (!Walls || j < nf) { // density diffusion between fluid particles only
                     const Vec<Dim> d = dx[kk];
@@ -522,6 +629,7 @@ void WcsphSolver<Dim>::continuityPass()
                 }
             }
         }
+        if constexpr (Grad == Operators) divV = (ops_.G[ii] * sumV).trace(); // sum_a d v_a / d x_a
         drhoOut[ii] = -rhoi * divV + (Diffusion ? diffusionCoefficient * diffusion : 0.0);
     }
 }

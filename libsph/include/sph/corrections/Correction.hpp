@@ -19,6 +19,11 @@
 // how a discontinuity cut reaches the model's per-particle routines without duplicated code. A
 // model may also implement only computeWeights(const PairData<Dim>&, Weights<Dim>&); it is then
 // cut through a filtered copy of the pair data (Correction::computeMasked).
+// A model whose computeWeights is a template on its output as well,
+//   template <int Dim, class Pairs, class Out> void computeWeights(const PairData<Dim>&, const Pairs&, Out&) const;
+// with Out = Weights<Dim> or GradientOperators<Dim>, also gets computeOperators() (the compact
+// gradient form solvers prefer); the per-particle routines of LocalApproximations.hpp come in
+// both forms, so the model's fallback chain is written once.
 #include "sph/core/Dictionary.hpp"
 #include "sph/core/Export.hpp"
 #include "sph/core/Registry.hpp"
@@ -60,6 +65,13 @@ public:
     virtual void computeMasked(const PairData<2>& p, const PairMask& keep, Weights<2>& w) const;
     virtual void computeMasked(const PairData<3>& p, const PairMask& keep, Weights<3>& w) const;
 
+    // The gradient part of the same weights in compact form (GradientOperators, PairData.hpp),
+    // for solvers that need gradients only. False if the model has no compact form (the
+    // discontinuity-aware models, plugins that only fill Weights): use compute() then.
+    virtual bool computeOperators(const PairData<1>&, GradientOperators<1>&) const { return false; }
+    virtual bool computeOperators(const PairData<2>&, GradientOperators<2>&) const { return false; }
+    virtual bool computeOperators(const PairData<3>&, GradientOperators<3>&) const { return false; }
+
 protected:
     // sph::Error unless the per-pair arrays match the neighbour list (and grad W is there when
     // the model needs it) and the mask, if any, has one entry per pair.
@@ -94,6 +106,16 @@ using MaskedComputeWeights = decltype(std::declval<const Model&>().template comp
 template <class Model, int Dim>
 struct TakesPairSubset<Model, Dim, std::void_t<MaskedComputeWeights<Model, Dim>>>
     : std::true_type {};
+// Whether Model's computeWeights also fills GradientOperators (the compact gradient form).
+template <class Model, int Dim, class = void>
+struct FillsOperators : std::false_type {};
+template <class Model, int Dim>
+using OperatorComputeWeights = decltype(std::declval<const Model&>().template computeWeights<Dim>(
+    std::declval<const PairData<Dim>&>(), std::declval<const AllPairs&>(),
+    std::declval<GradientOperators<Dim>&>()));
+template <class Model, int Dim>
+struct FillsOperators<Model, Dim, std::void_t<OperatorComputeWeights<Model, Dim>>>
+    : std::true_type {};
 } // namespace detail
 
 template <class Model>
@@ -116,7 +138,25 @@ public:
         runMasked(p, keep, w);
     }
 
+    bool computeOperators(const PairData<1>& p, GradientOperators<1>& g) const override { return runOperators(p, g); }
+    bool computeOperators(const PairData<2>& p, GradientOperators<2>& g) const override { return runOperators(p, g); }
+    bool computeOperators(const PairData<3>& p, GradientOperators<3>& g) const override { return runOperators(p, g); }
+
 private:
+    template <int Dim>
+    bool runOperators(const PairData<Dim>& p, GradientOperators<Dim>& g) const
+    {
+        if constexpr (detail::FillsOperators<Model, Dim>::value) {
+            checkInput(p, nullptr);
+            g.resize(p.targets());
+            static_cast<const Model&>(*this).template computeWeights<Dim>(p, AllPairs{}, g);
+            countFallbacks(g);
+            return true;
+        } else {
+            return false;
+        }
+    }
+
     template <int Dim>
     void run(const PairData<Dim>& p, Weights<Dim>& w) const
     {
@@ -145,8 +185,8 @@ private:
         }
     }
 
-    template <int Dim>
-    static void countFallbacks(Weights<Dim>& w)
+    template <class Out>
+    static void countFallbacks(Out& w)
     {
         w.fallbacks = 0;
         for (int l : w.level) w.fallbacks += l > 0 ? 1 : 0;

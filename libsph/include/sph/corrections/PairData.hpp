@@ -38,6 +38,9 @@ struct PairData {
 // Kernel values of n pairs, one batched Kernel::evaluate call per OpenMP thread over its block.
 SPH_EXPORT void evaluateKernel(const Kernel& kernel, std::size_t n, const Real* r, const Real* h,
                                Real* W, Real* dWdr);
+// The same with one smoothing length for every pair (Kernel::evaluateUniform).
+SPH_EXPORT void evaluateKernel(const Kernel& kernel, std::size_t n, const Real* r, Real h, Real* W,
+                               Real* dWdr);
 
 // How the smoothing length of a pair is chosen: h_i of the target (gather form, the paper's 1D
 // tests) or the mean (h_i + h_j)/2 (flow solvers, symmetric in i and j).
@@ -81,6 +84,38 @@ struct Weights {
     }
 };
 
+// The compact form of the gradient weights of the matrix corrections, for solvers that need
+// gradients only: per target a Dim x (2 Dim + 1) matrix G_i with
+//     <grad f>_i = G_i s_i,   s_i = sum_j (f_j - f_i) (W V,  V grad_i W,  W V d_ij)
+// (1 + Dim + Dim entries). It equals sum_k b_k f_j of Weights for the same model and fallback
+// level, but costs one small matrix per particle instead of Dim numbers per pair, and the pair
+// sums s_i can be accumulated inside a solver's own pair loop.
+template <int Dim>
+struct GradientOperators {
+    static constexpr int columns = 2 * Dim + 1;
+    using Matrix = Eigen::Matrix<Real, Dim, columns>;
+    using Sums = Eigen::Matrix<Real, columns, 1>;
+    std::vector<Matrix> G;     // per target
+    std::vector<int> level;    // per target: 0 = the selected method, 1, 2 ... = fallback steps
+    std::size_t fallbacks = 0; // targets with level > 0
+
+    void resize(std::size_t targets)
+    {
+        G.resize(targets);
+        level.assign(targets, 0);
+        fallbacks = 0;
+    }
+    // The pair-sum terms of pair k for the difference df = f_j - f_i.
+    static Sums terms(Real W, Real V, const Vec<Dim>& gradW, const Vec<Dim>& d)
+    {
+        Sums t;
+        t[0] = W * V;
+        t.template segment<Dim>(1) = V * gradW;
+        t.template tail<Dim>() = (W * V) * d;
+        return t;
+    }
+};
+
 // Operators applying weights to fields (OpenMP over targets).
 template <int Dim>
 SPH_EXPORT void interpolate(const NeighbourList& list, const Weights<Dim>& w,
@@ -91,5 +126,9 @@ SPH_EXPORT void gradient(const NeighbourList& list, const Weights<Dim>& w,
 template <int Dim>
 SPH_EXPORT void divergence(const NeighbourList& list, const Weights<Dim>& w,
                            const std::vector<Vec<Dim>>& v, std::vector<Real>& out);
+// The same gradient through GradientOperators (the pair data supplies W, V, grad W, d).
+template <int Dim>
+SPH_EXPORT void gradient(const PairData<Dim>& p, const GradientOperators<Dim>& ops,
+                         const std::vector<Real>& f, std::vector<Vec<Dim>>& out);
 
 } // namespace sph

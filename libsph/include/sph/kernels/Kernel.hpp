@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <memory>
+#include <vector>
 
 namespace sph {
 
@@ -52,6 +53,13 @@ public:
 
     // W and dW/dr for n pairs at distances r[k] with smoothing lengths h[k]; W or dWdr may be null.
     virtual void evaluate(std::size_t n, const Real* r, const Real* h, Real* W, Real* dWdr) const = 0;
+    // The same for one smoothing length h for all pairs (the flow solvers): the same bits, without
+    // the per-pair division. This default goes through evaluate(); KernelOf hoists 1/h.
+    virtual void evaluateUniform(std::size_t n, const Real* r, Real h, Real* W, Real* dWdr) const
+    {
+        const std::vector<Real> hs(n, h);
+        evaluate(n, r, hs.data(), W, dWdr);
+    }
 
     // For the normalisation constants (C++17 has no std::numbers::pi).
     static constexpr Real pi = 3.14159265358979323846;
@@ -94,6 +102,19 @@ public:
             const Real invHd = invHPow(invH);
             const Real q = r[k] * invH;
             const bool inside = r[k] < Shape::support * h[k] && q < Shape::support; // as W()
+            if (W) W[k] = inside ? alpha_ * Shape::w(q, d) * invHd : 0.0;
+            if (dWdr) dWdr[k] = inside ? alpha_ * Shape::dwdq(q, d) * invHd * invH : 0.0;
+        }
+    }
+    void evaluateUniform(std::size_t n, const Real* r, Real h, Real* W, Real* dWdr) const override
+    {
+        const int d = dim();
+        const Real invH = 1.0 / h;
+        const Real invHd = invHPow(invH);
+        const Real cut = Shape::support * h;
+        for (std::size_t k = 0; k < n; ++k) {
+            const Real q = r[k] * invH;
+            const bool inside = r[k] < cut && q < Shape::support; // as W()
             if (W) W[k] = inside ? alpha_ * Shape::w(q, d) * invHd : 0.0;
             if (dWdr) dWdr[k] = inside ? alpha_ * Shape::dwdq(q, d) * invHd * invH : 0.0;
         }

@@ -78,6 +78,8 @@ struct SPH_EXPORT WcsphSettings {
                                       // outside the density band's scope
     bool hasDomain = false;           // guard: particles must stay in [domainMin, domainMax]
     std::vector<Real> domainMin, domainMax;
+    // system/sphSolution neighbourSearch { skin 0.3; }: Verlet skin in units of h
+    Real skin = 0.3;
 };
 
 struct StepReport {
@@ -116,17 +118,30 @@ public:
     // Particle interactions of the last evaluation (fluid-target pairs).
     std::size_t pairs() const { return fluidList_.pairs(); }
 
+    // The next step searches neighbours afresh (and re-sorts the particles), whatever the skin
+    // says: called after every output, so that a restart from that output takes exactly the
+    // steps the uninterrupted run takes.
+    void requestNeighbourRebuild() { rebuild_ = true; }
+    // Neighbour searches (Verlet list rebuilds) so far.
+    std::size_t neighbourRebuilds() const { return rebuilds_; }
+
 private:
     void prepare();    // sort, neighbours, wall pressure, pair data, correction weights
     void momentum();   // acceleration (and delta-SPH's density gradient)
     void continuity(); // density rate with the current velocity
-    template <bool Artificial, bool Laminar, bool Walls, bool Gravity, bool Corrected, bool DensityGradient>
+    // How gradients are formed: plain SPH, the correction's per-pair weights, or its compact
+    // per-particle operators (GradientOperators) applied to sums accumulated in the pair loop.
+    enum Gradient { Plain = 0, PairWeights = 1, Operators = 2 };
+    template <bool Artificial, bool Laminar, bool Walls, bool Gravity, int Grad, bool DensityGradient>
     void momentumPass();
-    template <bool Diffusion, bool Walls, bool Corrected>
+    template <bool Diffusion, bool Walls, int Grad>
     void continuityPass();
-    template <bool Corrected>
+    template <int Grad>
     Vec<Dim> gradientWeight(std::size_t k) const;
+    int gradientMode(bool correctedTerm) const;
     void wallPressure();
+    bool needsRebuild() const;
+    void rebuildNeighbours();
     void buildPairs();
 
     FluidSystem<Dim>& s_;
@@ -138,15 +153,26 @@ private:
     Real h_ = 0.0;
     Real radius_ = 0.0;
     bool corrected_ = false;
+    bool operators_ = false; // corrected_ through ops_ rather than weights_
 
     // Work arrays, reused every step (sources = fluid then wall particles).
+    // Verlet lists: candidates within radius + skin at the last search (fluid targets: fluid and
+    // wall sources; wall targets: fluid sources only), valid while no fluid particle has moved
+    // more than skin / 2 since (walls are fixed). Every step keeps the candidates within the
+    // kernel radius in fluidList_ (exactly the pairs a fresh search would find).
     CellGrid<Dim> grid_;
-    NeighbourList fluidList_, wallList_;
+    NeighbourList verletFluid_, wallList_, fluidList_;
+    std::vector<Vec<Dim>> xSearched_; // fluid positions at the last search
+    Real skin_ = 0.0;
+    bool rebuild_ = true;
+    std::size_t rebuilds_ = 0;
     std::vector<Vec<Dim>> x_, v_;
     std::vector<Real> rho_, p_, m_;
     PairData<Dim> pairs_;
     Weights<Dim> weights_;
-    std::vector<Real> r_, hPair_, dWdr_;
+    GradientOperators<Dim> ops_;
+    std::vector<Real> r_, dWdr_;
+    std::vector<Real> wallR_, wallW_; // the wall pressure's own (fewer) pairs
     std::vector<Vec<Dim>> gradRho_;
 };
 
