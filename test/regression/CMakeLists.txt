@@ -49,3 +49,13 @@ add_test(NAME regression.damBreakFoam.guardStopsABlowUp
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/guardStop.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/guardStop)
 set_tests_properties(regression.damBreakFoam.guardStopsABlowUp PROPERTIES LABELS regression TIMEOUT 120)
+
+# dropletSolver: a bad surfaceTension entry fails before any particle is read.
+add_test(NAME regression.dropletSolver.unknownSurfaceTension
+         COMMAND ${expect} "Unknown surfaceTension 'cfs' in constant/physicalProperties line 7, entry 'surfaceTension/type'; valid: csf.*did you mean 'csf'"
+                 $<TARGET_FILE:dropletSolver> -case ${cases}/unknownSurfaceTension)
+add_test(NAME regression.dropletSolver.negativeSigma
+         COMMAND ${expect} "sigma must be positive.*constant/physicalProperties line 8, entry 'surfaceTension/sigma'"
+                 $<TARGET_FILE:dropletSolver> -case ${cases}/negativeSigma)
+set_tests_properties(regression.dropletSolver.unknownSurfaceTension regression.dropletSolver.negativeSigma
+    PROPERTIES LABELS regression)

@@ -1,0 +1,141 @@
+// Continuum surface force with corrected normals and curvature (`csf`), see CsfSurfaceTension.hpp.
+// Keywords: type, sigma, reliableNormal, freeSurface.
+#include "CsfSurfaceTension.hpp"
+
+#include "sph/core/Error.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sph {
+
+namespace {
+
+constexpr Index parallelThreshold = 2048;
+
+} // namespace
+
+Csf::Csf(const Dictionary& dict, const Dictionary& correction)
+    : SurfaceTensionOf(dict), correction_(Correction::New(correction)),
+      reliableNormal_(dict.getOrDefault<Real>("reliableNormal", 0.05)),
+      freeSurface_(dict.getOrDefault<Real>("freeSurface", 0.9)),
+      centroidShift_(correction_->usesMatrices())
+{
+    if (!(reliableNormal_ > 0)) {
+        dict.error("reliableNormal", "reliableNormal must be positive: a normal n is reliable where |n| h exceeds it");
+    }
+    if (!(freeSurface_ > 0 && freeSurface_ < 1)) {
+        dict.error("freeSurface", "freeSurface must lie in (0, 1): particles whose kernel sum is below it are on the free surface");
+    }
+}
+
+template <int Dim>
+void Csf::accelerate(FluidSystem<Dim>& s, const PairData<Dim>& p, std::vector<Vec<Dim>>& acceleration)
+{
+    Work<Dim>& w = std::get<Dim - 1>(work_);
+    auto& f = s.fluid;
+    const auto& list = *p.list;
+    const std::size_t n = p.targets();
+    const Index ni = Index(n);
+    w.colour.resize(n);
+    w.gradient.resize(n);
+    w.unitNormal.resize(n);
+    w.reliable.resize(n);
+    auto& freeSurface = f.integer("freeSurface");
+    auto& normal = f.vector("normal");
+    auto& curvature = f.scalar("curvature");
+    auto& fallback = f.integer("curvatureFallback");
+
+    if (p.gradW.size() != p.pairs()) {
+        throw Error("surfaceTension csf: the pair data carries no kernel gradients (the surface delta needs them)");
+    }
+
+    // 1. Smoothed colour and the free surface.
+#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+    for (Index i = 0; i < ni; ++i) {
+        const std::size_t ii = std::size_t(i);
+        Real c = 0.0;
+        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) c += p.W[std::size_t(k)] * p.V[std::size_t(k)];
+        w.colour[ii] = c;
+        freeSurface[ii] = c < freeSurface_ ? 1 : 0;
+    }
+
+    // 2-3. Normals from the corrected gradient of c~ over the whole neighbourhood; reliability.
+    correction_->compute(p, w.full);
+#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+    for (Index i = 0; i < ni; ++i) {
+        const std::size_t ii = std::size_t(i);
+        Vec<Dim> g = Vec<Dim>::Zero();
+        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+            const std::size_t kk = std::size_t(k);
+            g += (w.colour[std::size_t(list.neighbours[kk])] - w.colour[ii]) * w.full.b[kk];
+        }
+        // The colour gradient of the band vanishes where the drop is thinner than the support (a
+        // jet or filament: c~ is uniform across it); the exact gradient of c~(x), which sees the
+        // empty outside, does not: on free-surface particles it takes over there. (Not in the
+        // bulk, where it is the noise of the particle arrangement.)
+        Vec<Dim> exact = Vec<Dim>::Zero();
+        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) exact += p.V[std::size_t(k)] * p.gradW[std::size_t(k)];
+        const Real norm = g.norm(), exactNorm = exact.norm();
+        const bool band = norm * p.h[ii] > reliableNormal_;
+        const bool thin = !band && freeSurface[ii] && exactNorm * p.h[ii] > reliableNormal_;
+        w.gradient[ii] = exact;
+        w.reliable[ii] = band || thin ? 1 : 0;
+        w.unitNormal[ii] = band ? Vec<Dim>(g / norm) : thin ? Vec<Dim>(exact / exactNorm) : Vec<Dim>::Zero();
+        normal[ii] = w.unitNormal[ii];
+    }
+
+    // 4. Curvature: the corrected divergence of n^ over the reliable-normal neighbours only.
+    w.keep.resize(p.pairs());
+#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+    for (Index i = 0; i < ni; ++i) {
+        const std::size_t ii = std::size_t(i);
+        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+            const std::size_t j = std::size_t(list.neighbours[std::size_t(k)]);
+            w.keep[std::size_t(k)] = (j == ii || (w.reliable[ii] && w.reliable[j])) ? 1 : 0;
+        }
+    }
+    correction_->computeMasked(p, w.keep, w.restricted);
+
+    // 5. kappa, moved from the centroid of the restricted neighbourhood back to x_i, and the
+    //    force sigma kappa n^ delta with the surface delta of the smoothed colour.
+    const Real scale = sigma() / (1.0 - surfaceColour);
+#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+    for (Index i = 0; i < ni; ++i) {
+        const std::size_t ii = std::size_t(i);
+        Real kappa = 0.0;
+        if (w.reliable[ii]) {
+            Real div = 0.0, sumW = 0.0;
+            Vec<Dim> centroid = Vec<Dim>::Zero();
+            for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+                const std::size_t kk = std::size_t(k);
+                if (!w.keep[kk]) continue;
+                div += w.restricted.b[kk].dot(w.unitNormal[std::size_t(list.neighbours[kk])] - w.unitNormal[ii]);
+                const Real wv = p.W[kk] * p.V[kk];
+                centroid += wv * p.dx[kk];
+                sumW += wv;
+            }
+            kappa = -div;
+            if (centroidShift_ && sumW > 0) {
+                const Real shift = w.unitNormal[ii].dot(centroid) / sumW; // > 0: centroid inside
+                const Real denominator = 1.0 + kappa * shift / Real(std::max(Dim - 1, 1));
+                if (denominator > 0.5) kappa /= denominator; // a shift comparable to 1/kappa: leave it
+            }
+            const Real delta = std::max(w.unitNormal[ii].dot(w.gradient[ii]), Real(0));
+            acceleration[ii] += (scale * kappa * delta / f.density[ii]) * w.unitNormal[ii];
+        }
+        curvature[ii] = kappa;
+        fallback[ii] = w.reliable[ii] ? w.restricted.level[ii] : 0;
+    }
+}
+
+template void Csf::accelerate<1>(FluidSystem<1>&, const PairData<1>&, std::vector<Vec<1>>&);
+template void Csf::accelerate<2>(FluidSystem<2>&, const PairData<2>&, std::vector<Vec<2>>&);
+template void Csf::accelerate<3>(FluidSystem<3>&, const PairData<3>&, std::vector<Vec<3>>&);
+
+} // namespace sph
+
+namespace {
+const sph::Register<sph::SurfaceTension, sph::Csf> reg{
+    "csf", "Continuum surface force, corrected normals and curvature (Brackbill 1992, Morris 2000)"};
+} // namespace
