@@ -612,6 +612,17 @@ void expectOperatorsMatchWeights(const std::string& model)
         }
     }
     sph::gradient(s.pairs, ops, f, fromOperators);
+    // The same operators from precomputed per-target sums (what the flow solver supplies).
+    sph::PairData<D> withMoments = s.pairs;
+    sph::accumulateMoments(withMoments);
+    sph::GradientOperators<D> fromSums;
+    ASSERT_TRUE(c->computeOperators(withMoments, fromSums));
+    EXPECT_EQ(fromSums.level, ops.level) << model << " " << D << "D";
+    for (std::size_t i = 0; i < s.x.size(); ++i) {
+        const Real size = ops.G[i].cwiseAbs().maxCoeff();
+        ASSERT_LE((fromSums.G[i] - ops.G[i]).cwiseAbs().maxCoeff(), 1e-12 * std::max(size, 1.0))
+            << model << " " << D << "D particle " << i;
+    }
     Real scale = 0.0, worst = 0.0;
     for (std::size_t i = 0; i < s.x.size(); ++i) {
         scale = std::max(scale, fromWeights[i].norm());

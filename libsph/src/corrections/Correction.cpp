@@ -40,6 +40,7 @@ void Correction::checkSizes(const Sizes& n) const
     require(n.W, n.pairs, "kernel values W");
     require(n.V, n.pairs, "volumes V");
     require(n.mask, n.pairs, "pair-mask entries");
+    require(n.moments, n.targets, "pair-moment sums");
     if (needsKernelGradient()) {
         if (n.gradW != n.pairs) {
             throw Error(who + "needs kernel gradients, but the pair data has "
@@ -55,6 +56,7 @@ void Correction::computeFiltered(const PairData<Dim>& p, const PairMask& keep,
 {
     checkInput(p, &keep);
     PairData<Dim> cut = p;
+    cut.moments.clear(); // sums over all pairs: not those of the cut
     const bool hasGradient = cut.gradW.size() == cut.pairs();
     const Index n = Index(cut.pairs());
 #pragma omp parallel for schedule(static) if (n >= 4096)

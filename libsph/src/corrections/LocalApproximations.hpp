@@ -28,6 +28,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 namespace sph::local {
 
@@ -81,6 +82,13 @@ Span spanOf(const PairData<Dim>& p, std::size_t i)
 {
     return {std::size_t(p.list->offsets[i]), std::size_t(p.list->offsets[i + 1]),
             std::size_t(p.self[i])};
+}
+
+// Whether target sums may come from p.moments (sums over all pairs: no cut).
+template <class Keep, int Dim>
+bool usePrecomputed(const PairData<Dim>& p)
+{
+    return std::is_same_v<Keep, AllPairs> && !p.moments.empty();
 }
 
 // Test functions psi^alpha of the gradient equations, non-dimensional (times V_j):
@@ -162,18 +170,25 @@ template <class Test, int Dim, class Keep>
 bool diagonalMoments(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond,
                      Real& sum, Vec<Dim>& m)
 {
-    const Span s = spanOf(p, i);
     const Real h = p.h[i];
-    const Real invH = 1.0 / h;
-    sum = 0.0;
-    m.setZero();
     int count = 0;
-    for (std::size_t k = s.first; k < s.last; ++k) {
-        if (!keep(Index(k))) continue;
-        const Real wv = p.W[k] * p.V[k];
-        sum += wv;
-        count += wv > 0.0 ? 1 : 0;
-        m += Test::psi(p, k, h).cwiseProduct(p.dx[k] * invH); // psi^alpha d^alpha >= 0
+    if (usePrecomputed<Keep>(p)) {
+        const PairMoments<Dim>& pm = p.moments[i];
+        sum = pm.sumWV;
+        count = pm.count;
+        m = Test::symmetric ? Vec<Dim>(pm.sumWVdd.diagonal() / (h * h)) : Vec<Dim>(pm.sumVgradWd.diagonal());
+    } else {
+        const Span s = spanOf(p, i);
+        const Real invH = 1.0 / h;
+        sum = 0.0;
+        m.setZero();
+        for (std::size_t k = s.first; k < s.last; ++k) {
+            if (!keep(Index(k))) continue;
+            const Real wv = p.W[k] * p.V[k];
+            sum += wv;
+            count += wv > 0.0 ? 1 : 0;
+            m += Test::psi(p, k, h).cwiseProduct(p.dx[k] * invH); // psi^alpha d^alpha >= 0
+        }
     }
     if (count < Dim + 1) return false;
     const Real largest = std::max(sum, m.maxCoeff());
@@ -244,6 +259,11 @@ template <int Dim, class Keep>
 bool kernelGradientCorrectionMatrix(const PairData<Dim>& p, std::size_t i, const Keep& keep,
                                     Real minRcond, Mat<Dim>& L, Real& sum)
 {
+    if (usePrecomputed<Keep>(p)) {
+        const PairMoments<Dim>& pm = p.moments[i];
+        sum = pm.sumWV;
+        return pm.count >= Dim + 1 && invertWellConditioned(pm.sumVgradWd, minRcond, L);
+    }
     const Span s = spanOf(p, i);
     sum = 0.0;
     Mat<Dim> M = Mat<Dim>::Zero();
@@ -302,10 +322,23 @@ template <class Test, int Dim, class Keep>
 bool linearSystemInverse(const PairData<Dim>& p, std::size_t i, const Keep& keep, Real minRcond,
                          MatP<Dim>& inverse)
 {
-    const Span s = spanOf(p, i);
     const Real h = p.h[i];
     const Real invH = 1.0 / h;
     MatP<Dim> A = MatP<Dim>::Zero();
+    if (usePrecomputed<Keep>(p)) { // the same matrix from the sums, scaled as below
+        const PairMoments<Dim>& pm = p.moments[i];
+        A(0, 0) = pm.sumWV;
+        A.template block<1, Dim>(0, 1) = pm.sumWVd.transpose() * invH;
+        if constexpr (Test::symmetric) {
+            A.template block<Dim, 1>(1, 0) = pm.sumWVd * invH;
+            A.template block<Dim, Dim>(1, 1) = pm.sumWVdd * (invH * invH);
+        } else {
+            A.template block<Dim, 1>(1, 0) = pm.sumVgradW * h;
+            A.template block<Dim, Dim>(1, 1) = pm.sumVgradWd;
+        }
+        return pm.count >= Dim + 1 && invertWellConditioned(A, minRcond, inverse);
+    }
+    const Span s = spanOf(p, i);
     int count = 0;
     for (std::size_t k = s.first; k < s.last; ++k) {
         if (!keep(Index(k))) continue;

@@ -243,6 +243,21 @@ void gradient(const PairData<Dim>& p, const GradientOperators<Dim>& ops, const s
     }
 }
 
+template <int Dim>
+void accumulateMoments(PairData<Dim>& p)
+{
+    const Index n = Index(p.targets());
+    p.moments.assign(std::size_t(n), PairMoments<Dim>{});
+#pragma omp parallel for schedule(static) if (n >= parallelThreshold)
+    for (Index i = 0; i < n; ++i) {
+        PairMoments<Dim>& m = p.moments[std::size_t(i)];
+        for (Index k = p.list->offsets[std::size_t(i)]; k < p.list->offsets[std::size_t(i) + 1]; ++k) {
+            const std::size_t kk = std::size_t(k);
+            m.add(p.W[kk], p.V[kk], p.gradW.empty() ? Vec<Dim>::Zero() : p.gradW[kk], p.dx[kk]);
+        }
+    }
+}
+
 template SPH_EXPORT void buildPairData<1>(const Kernel&, const std::vector<Vec<1>>&,
                                           const std::vector<Real>&, const std::vector<Real>&,
                                           const NeighbourList&, PairSmoothing, bool, PairData<1>&);
@@ -270,6 +285,9 @@ template SPH_EXPORT void divergence<2>(const NeighbourList&, const Weights<2>&,
                                        const std::vector<Vec<2>>&, std::vector<Real>&);
 template SPH_EXPORT void divergence<3>(const NeighbourList&, const Weights<3>&,
                                        const std::vector<Vec<3>>&, std::vector<Real>&);
+template SPH_EXPORT void accumulateMoments<1>(PairData<1>&);
+template SPH_EXPORT void accumulateMoments<2>(PairData<2>&);
+template SPH_EXPORT void accumulateMoments<3>(PairData<3>&);
 template SPH_EXPORT void gradient<1>(const PairData<1>&, const GradientOperators<1>&,
                                      const std::vector<Real>&, std::vector<Vec<1>>&);
 template SPH_EXPORT void gradient<2>(const PairData<2>&, const GradientOperators<2>&,

@@ -249,15 +249,16 @@ void WcsphSolver<Dim>::prepare()
     std::copy(f.velocity.begin(), f.velocity.end(), v_.begin());
     if (nw > 0) wallPressure();
 
-    buildPairs();
-    auto& level = f.integer("fallbackLevel");
     corrected_ = correction_->usesMatrices()
                  && (settings_.correctDivergence || settings_.correctDensityGradient || settings_.correctPressureGradient);
+    buildPairs();
+    auto& level = f.integer("fallbackLevel");
     if (corrected_) {
         // The compact operators when the model has them (no per-pair weights to store and read),
         // else the weights (discontinuity-aware models, plugins).
         operators_ = correction_->computeOperators(pairs_, ops_);
         if (!operators_) correction_->compute(pairs_, weights_);
+        momentSums_ = operators_ && ops_.usesMomentSums();
         const std::vector<int>& l = operators_ ? ops_.level : weights_.level;
         std::copy(l.begin(), l.end(), level.begin());
     } else {
@@ -472,20 +473,28 @@ void WcsphSolver<Dim>::buildPairs()
     // sum_j W_ij V_j (about 1 in the bulk, about 0.5 at a free surface, small for splash
     // particles: field `kernelSum`) and the neighbour count (field `neighbours`, self and walls
     // included) that the density guard uses to tell splashes from the bulk.
+    // With a matrix correction, also the per-target sums its matrices are built from
+    // (PairMoments), while the pair data is in cache, instead of a second pass in the correction.
     auto& kernelSum = s_.fluid.scalar("kernelSum");
     auto& neighbours = s_.fluid.integer("neighbours");
+    const bool moments = corrected_;
+    if (moments) pairs_.moments.resize(nf);
+    else pairs_.moments.clear();
 #pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
         const std::size_t ii = std::size_t(i);
         Real sum = 0.0;
+        PairMoments<Dim> m;
         for (Index k = offsets[ii]; k < offsets[ii + 1]; ++k) {
             const std::size_t kk = std::size_t(k);
             const Real r = r_[kk];
             pairs_.gradW[kk] = r > 0 ? Vec<Dim>((-dWdr_[kk] / r) * pairs_.dx[kk]) : Vec<Dim>::Zero();
             sum += pairs_.W[kk] * pairs_.V[kk];
+            if (moments) m.add(pairs_.W[kk], pairs_.V[kk], pairs_.gradW[kk], pairs_.dx[kk]);
         }
         kernelSum[ii] = sum;
         neighbours[ii] = int(offsets[ii + 1] - offsets[ii]);
+        if (moments) pairs_.moments[ii] = m;
     }
 }
 
@@ -529,6 +538,13 @@ void WcsphSolver<Dim>::momentumPass()
     const auto& V = pairs_.V;
     using Ops = GradientOperators<Dim>;
     if constexpr (DensityGradient) gradRho_.resize(nf);
+    // s += df (W V, V grad W, W V d), the moment part only if an operator reads it.
+    const bool moments = momentSums_;
+    auto addSums = [moments](typename Ops::Sums& sum, Real df, Real wv, const Vec<Dim>& vgw, const Vec<Dim>& d) {
+        sum[0] += df * wv;
+        sum.template segment<Dim>(1) += df * vgw;
+        if (moments) sum.template tail<Dim>() += (df * wv) * d;
+    };
 
 #pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
@@ -546,10 +562,10 @@ void WcsphSolver<Dim>::momentumPass()
             const Real rhoj = rho_[j], mj = m_[j];
             // delta-SPH's renormalised density gradient, sum_j B_ij (rho_j - rho_i).
             if constexpr (DensityGradient) {
-                if constexpr (Grad == Operators) sumRho += (rhoj - rhoi) * Ops::terms(W[kk], V[kk], gw, dx[kk]);
+                if constexpr (Grad == Operators) addSums(sumRho, rhoj - rhoi, W[kk] * V[kk], V[kk] * gw, dx[kk]);
                 else gradRho += (rhoj - rhoi) * gradientWeight<Grad>(kk);
             }
-            if (operatorP) sumP += (p_[j] - pi) * Ops::terms(W[kk], V[kk], gw, dx[kk]);
+            if (operatorP) addSums(sumP, p_[j] - pi, W[kk] * V[kk], V[kk] * gw, dx[kk]);
             else if (correctedP) gradP += (p_[j] - pi) * weights_.b[kk];
             else a -= (mj * (pOverRho2 + p_[j] / (rhoj * rhoj))) * gw;
             if constexpr (Artificial || Laminar) {
@@ -616,7 +632,11 @@ void WcsphSolver<Dim>::continuityPass()
             const std::size_t j = std::size_t(list.neighbours[kk]);
             if (j == ii) continue;
             if constexpr (Grad == Operators) {
-                sumV.noalias() += Ops::terms(W[kk], V[kk], gradW[kk], dx[kk]) * (v_[j] - vi).transpose();
+                const Vec<Dim> dv = v_[j] - vi;
+                const Real wv = W[kk] * V[kk];
+                sumV.row(0) += wv * dv.transpose();
+                sumV.template middleRows<Dim>(1).noalias() += (V[kk] * gradW[kk]) * dv.transpose();
+                if (momentSums_) sumV.template bottomRows<Dim>().noalias() += (wv * dx[kk]) * dv.transpose();
             } else {
                 divV += gradientWeight<Grad>(kk).dot(v_[j] - vi);
             }

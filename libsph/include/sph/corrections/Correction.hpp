@@ -80,13 +80,13 @@ protected:
     {
         checkSizes({p.list != nullptr, p.targets(), p.pairs(), p.x.size(), p.h.size(),
                     p.self.size(), p.dx.size(), p.W.size(), p.gradW.size(), p.V.size(),
-                    keep ? keep->size() : p.pairs()});
+                    keep ? keep->size() : p.pairs(), p.moments.empty() ? p.targets() : p.moments.size()});
     }
 
 private:
     struct Sizes {
         bool hasList;
-        std::size_t targets, pairs, x, h, self, dx, W, gradW, V, mask;
+        std::size_t targets, pairs, x, h, self, dx, W, gradW, V, mask, moments;
     };
     void checkSizes(const Sizes& n) const;
     template <int Dim>

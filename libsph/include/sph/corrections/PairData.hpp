@@ -18,6 +18,32 @@
 
 namespace sph {
 
+// Per-target sums over all pairs of target i that the matrix corrections are built from:
+// every built-in correction matrix (FPM, KGF, CSPM, kernelGradientCorrection) is a function of
+// these, so a solver that accumulates them in the pair pass where it computes W and grad W
+// spares the corrections a second pass over the per-pair arrays.
+template <int Dim>
+struct PairMoments {
+    int count = 0;                                   // pairs with W V > 0
+    Real sumWV = 0.0;                                // sum W V
+    Vec<Dim> sumWVd = Vec<Dim>::Zero();              // sum W V d
+    Vec<Dim> sumVgradW = Vec<Dim>::Zero();           // sum V grad W
+    Mat<Dim> sumVgradWd = Mat<Dim>::Zero();          // sum (V grad W) d^T
+    Mat<Dim> sumWVdd = Mat<Dim>::Zero();             // sum W V d d^T
+
+    void add(Real W, Real V, const Vec<Dim>& gradW, const Vec<Dim>& d)
+    {
+        const Real wv = W * V;
+        const Vec<Dim> vg = V * gradW;
+        count += wv > 0.0 ? 1 : 0;
+        sumWV += wv;
+        sumWVd += wv * d;
+        sumVgradW += vg;
+        sumVgradWd.noalias() += vg * d.transpose();
+        sumWVdd.noalias() += (wv * d) * d.transpose();
+    }
+};
+
 template <int Dim>
 struct PairData {
     const NeighbourList* list = nullptr;
@@ -30,10 +56,17 @@ struct PairData {
     std::vector<Real> V;           // per pair: V_j = m_j / rho_j
     std::vector<int> region;       // per particle (optional): region / phase id for cuts;
                                    // buildPairData leaves it as it is (the caller fills it)
+    std::vector<PairMoments<Dim>> moments; // per target (optional): the sums over all its pairs
+                                   // (accumulateMoments, or a solver's own pair pass); empty:
+                                   // the corrections sum the per-pair arrays themselves
 
     std::size_t targets() const { return list ? list->size() : 0; }
     std::size_t pairs() const { return list ? list->pairs() : 0; }
 };
+
+// Fills p.moments from the per-pair arrays (OpenMP over targets).
+template <int Dim>
+SPH_EXPORT void accumulateMoments(PairData<Dim>& p);
 
 // Kernel values of n pairs, one batched Kernel::evaluate call per OpenMP thread over its block.
 SPH_EXPORT void evaluateKernel(const Kernel& kernel, std::size_t n, const Real* r, const Real* h,
@@ -104,6 +137,15 @@ struct GradientOperators {
         G.resize(targets);
         level.assign(targets, 0);
         fallbacks = 0;
+    }
+    // Whether any particle's operator reads the moment sums (the last Dim columns: KGF and its
+    // fallbacks); FPM, CSPM and kernelGradientCorrection do not, and a solver can skip them.
+    bool usesMomentSums() const
+    {
+        for (const Matrix& g : G) {
+            if (!(g.template rightCols<Dim>().array() == 0.0).all()) return true;
+        }
+        return false;
     }
     // The pair-sum terms of pair k for the difference df = f_j - f_i.
     static Sums terms(Real W, Real V, const Vec<Dim>& gradW, const Vec<Dim>& d)

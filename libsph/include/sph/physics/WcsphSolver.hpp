@@ -154,6 +154,7 @@ private:
     Real radius_ = 0.0;
     bool corrected_ = false;
     bool operators_ = false; // corrected_ through ops_ rather than weights_
+    bool momentSums_ = false; // some operator reads the moment sums (KGF): accumulate them
 
     // Work arrays, reused every step (sources = fluid then wall particles).
     // Verlet lists: candidates within radius + skin at the last search (fluid targets: fluid and
