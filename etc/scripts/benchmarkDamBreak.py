@@ -2,15 +2,19 @@
 """Dam-break benchmark: run time against accuracy for each correction.
 
     benchmarkDamBreak.py [--build build] [--dx 0.02 0.01 0.005] [--threads 1 2]
-                         [--corrections none cspm fpm kgf] [--endTime 0.05] [--front]
-                         [--out benchmarks/damBreak.csv]
+                         [--corrections none cspm fpm kgf] [--start 0.3] [--window 0.02]
+                         [--frontThreads 2] [--out benchmarks/damBreak.csv]
 
-Runs tutorials/damBreakFoam/damBreak2D (in a scratch copy) for every combination and writes one
-CSV row each: dx, threads, correction, particles (fluid + wall), steps, seconds,
-particleStepsPerSecond, interactionsPerSecond (both from the solver's own "End:" line, which
-times the time loop only), and, with --front, the mean relative front error against Martin &
-Moyce (etc/scripts/frontError.py; the run then goes to t = 0.6 s, T = 3.8, whatever --endTime
-says). Also prints the cost of each correction relative to none. Standard library only.
+For every dx and correction, tutorials/damBreakFoam/damBreak2D runs (in a scratch copy) to
+t = 0.6 s (T = 3.8) on --frontThreads threads; its surge front gives the mean relative error
+against Martin & Moyce (etc/scripts/frontError.py, T in [0.4, 3.3]), and its own "End:" line the
+speed of the whole run. Then, for each thread count, the run restarts from the time directory
+--start (0.3 s: the surge is at full speed, neighbour lists are rebuilt every few steps) for
+--window seconds of simulated time, and the solver's "End:" line (the time loop only) gives
+particle-steps and interactions per second. One CSV row per (dx, correction, threads): dx, threads,
+correction, particles (fluid + wall), steps, seconds, particleStepsPerSecond,
+interactionsPerSecond, costVsNone (time per step relative to none at the same dx and threads),
+frontError, wholeRunParticleStepsPerSecond, outcome. Standard library only.
 """
 import argparse
 import csv
@@ -23,11 +27,30 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+END = re.compile(r"End: (\d+) steps in .*?: ([0-9.e+]+) particle-steps/s, ([0-9.e+]+) interactions/s")
+SIZE = re.compile(r"(\d+) fluid \+ (\d+) wall particles")
 
 
-def run(cmd, env, cwd):
+def run(cmd, threads, cwd):
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     p = subprocess.run(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     return p.returncode, p.stdout
+
+
+def settings(dx, corr):
+    # The whole correction dictionary: plain SPH has no maxConditionNumber.
+    cdict = "{ type none; }" if corr == "none" else "{ type %s; maxConditionNumber 20; }" % corr
+    return ["-set", f"system/particleDict:dx={dx}", "-set", f"system/sphSchemes:correction={cdict}"]
+
+
+def speed(out):
+    m, n = END.search(out), SIZE.search(out)
+    if not (m and n):
+        return {}
+    particles = int(n.group(1)) + int(n.group(2))
+    steps, pss = int(m.group(1)), float(m.group(2))
+    return {"particles": particles, "steps": steps, "particleStepsPerSecond": m.group(2),
+            "interactionsPerSecond": m.group(3), "seconds": f"{particles * steps / pss:.3f}"}
 
 
 def main():
@@ -36,63 +59,72 @@ def main():
     ap.add_argument("--dx", nargs="+", default=["0.02", "0.01", "0.005"])
     ap.add_argument("--threads", nargs="+", default=["1", "2"])
     ap.add_argument("--corrections", nargs="+", default=["none", "cspm", "fpm", "kgf"])
-    ap.add_argument("--endTime", default="0.05")
-    ap.add_argument("--front", action="store_true")
+    ap.add_argument("--start", default="0.3")
+    ap.add_argument("--window", default="0.02")
+    ap.add_argument("--frontThreads", default="2")
     ap.add_argument("--out", default=os.path.join(ROOT, "benchmarks", "damBreak.csv"))
     a = ap.parse_args()
     bindir = os.path.join(os.path.abspath(a.build), "bin")
-    end = "0.6" if a.front else a.endTime
     rows = []
     work = tempfile.mkdtemp(prefix="sphDamBreakBench")
     try:
         for dx in a.dx:
             for corr in a.corrections:
+                case = os.path.join(work, f"dx{dx}_{corr}")
+                shutil.copytree(os.path.join(ROOT, "tutorials", "damBreakFoam", "damBreak2D"), case,
+                                ignore=shutil.ignore_patterns("[0-9]*", "postProcessing", "*.pvd", "log.*"))
+                sets = settings(dx, corr)
+                rc, out = run([os.path.join(bindir, "generateParticles")] + sets, 1, case)
+                if rc != 0:
+                    sys.exit(out)
+                # The accuracy run, 0 -> 0.6 s.
+                rc, out = run([os.path.join(bindir, "damBreakFoam")] + sets + ["-set", "system/controlDict:endTime=0.6"],
+                              a.frontThreads, case)
+                front, whole = "", speed(out).get("particleStepsPerSecond", "")
+                outcome = "ok" if rc == 0 else "stopped: " + out.strip().splitlines()[-1][:120]
+                if rc == 0:
+                    _, fout = run([sys.executable, os.path.join(HERE, "frontError.py"),
+                                   os.path.join(case, "postProcessing", "surgeFront", "0", "surgeFront.dat")], 1, case)
+                    f = re.search(r"T in \[.*\]: ([0-9.]+)%", fout)
+                    front = f.group(1) if f else ""
+                # The speed runs: restart at --start for --window seconds, one output at the end.
                 for threads in a.threads:
-                    case = os.path.join(work, f"dx{dx}_{corr}_{threads}")
-                    shutil.copytree(os.path.join(ROOT, "tutorials", "damBreakFoam", "damBreak2D"), case)
-                    env = dict(os.environ, OMP_NUM_THREADS=threads)
-                    # The whole correction dictionary: plain SPH has no maxConditionNumber.
-                    cdict = "{ type none; }" if corr == "none" else "{ type %s; maxConditionNumber 20; }" % corr
-                    sets = ["-set", f"system/particleDict:dx={dx}", "-set", f"system/controlDict:endTime={end}",
-                            "-set", f"system/sphSchemes:correction={cdict}"]
-                    rc, out = run([os.path.join(bindir, "generateParticles")] + sets, env, case)
-                    if rc != 0:
-                        sys.exit(out)
-                    rc, out = run([os.path.join(bindir, "damBreakFoam")] + sets, env, case)
-                    m = re.search(r"End: (\d+) steps in .*?: ([0-9.e+]+) particle-steps/s, ([0-9.e+]+) interactions/s", out)
-                    n = re.search(r"(\d+) fluid \+ (\d+) wall particles", out)
-                    row = {"dx": dx, "threads": threads, "correction": corr,
-                           "particles": int(n.group(1)) + int(n.group(2)) if n else "",
-                           "steps": m.group(1) if m else "", "particleStepsPerSecond": m.group(2) if m else "",
-                           "interactionsPerSecond": m.group(3) if m else "",
-                           "outcome": "ok" if rc == 0 else "stopped: " + out.strip().splitlines()[-1][:120]}
-                    if m:
-                        row["seconds"] = f"{float(row['particles']) * int(m.group(1)) / float(m.group(2)):.3f}"
-                    if a.front and rc == 0:
-                        rc2, fout = run([sys.executable, os.path.join(HERE, "frontError.py"),
-                                         os.path.join(case, "postProcessing", "surgeFront", "0", "surgeFront.dat")], env, case)
-                        f = re.search(r"T in \[.*\]: ([0-9.]+)%", fout)
-                        row["frontError"] = f.group(1) if f else ""
+                    row = {"dx": dx, "threads": threads, "correction": corr, "frontError": front,
+                           "wholeRunParticleStepsPerSecond": whole if threads == a.frontThreads else "",
+                           "outcome": outcome}
+                    if rc == 0:
+                        end = f"{float(a.start) + float(a.window):.6g}"
+                        rc2, out2 = run([os.path.join(bindir, "damBreakFoam")] + sets
+                                        + ["-set", f"system/controlDict:startTime={a.start}",
+                                           "-set", f"system/controlDict:endTime={end}",
+                                           "-set", f"system/controlDict:writeInterval={a.window}"], threads, case)
+                        row.update(speed(out2))
+                        if rc2 != 0:
+                            row["outcome"] = "speed run stopped: " + out2.strip().splitlines()[-1][:120]
+                        for d in os.listdir(case):  # keep the start directory for the next thread count
+                            if re.fullmatch(r"[0-9.e+-]+", d) and abs(float(d) - float(end)) < 1e-9:
+                                shutil.rmtree(os.path.join(case, d))
                     rows.append(row)
                     print(", ".join(f"{k} {v}" for k, v in row.items()), flush=True)
-                    shutil.rmtree(case)
+                shutil.rmtree(case)
     finally:
         shutil.rmtree(work, ignore_errors=True)
-    os.makedirs(os.path.dirname(a.out), exist_ok=True)
+
+    # Cost relative to none (time per particle-step), per dx and thread count.
+    base = {(r["dx"], r["threads"]): float(r["particleStepsPerSecond"]) for r in rows
+            if r["correction"] == "none" and r.get("particleStepsPerSecond")}
+    for r in rows:
+        b = base.get((r["dx"], r["threads"]))
+        if b and r.get("particleStepsPerSecond"):
+            r["costVsNone"] = f"{b / float(r['particleStepsPerSecond']):.2f}"
+    os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
     fields = ["dx", "threads", "correction", "particles", "steps", "seconds", "particleStepsPerSecond",
-              "interactionsPerSecond", "frontError", "outcome"]
+              "interactionsPerSecond", "costVsNone", "frontError", "wholeRunParticleStepsPerSecond", "outcome"]
     with open(a.out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()
         for r in rows:
             w.writerow({k: r.get(k, "") for k in fields})
-    # Cost relative to none, per dx and thread count.
-    base = {(r["dx"], r["threads"]): float(r["particleStepsPerSecond"]) for r in rows
-            if r["correction"] == "none" and r["particleStepsPerSecond"]}
-    for r in rows:
-        b = base.get((r["dx"], r["threads"]))
-        if b and r["particleStepsPerSecond"]:
-            print(f"dx {r['dx']} threads {r['threads']} {r['correction']}: cost {b / float(r['particleStepsPerSecond']):.2f} x none")
     print("wrote", a.out)
 
 

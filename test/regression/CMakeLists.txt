@@ -50,6 +50,13 @@ add_test(NAME regression.damBreakFoam.guardStopsABlowUp
                  ${CMAKE_CURRENT_BINARY_DIR}/guardStop)
 set_tests_properties(regression.damBreakFoam.guardStopsABlowUp PROPERTIES LABELS regression TIMEOUT 120)
 
+# Faults during a run: SIGKILL at random moments (many in the middle of a write) leaves every
+# listed output complete, and the run restarts from the latest one.
+add_test(NAME regression.damBreakFoam.killDuringWrite
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/killDuringWrite.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/killDuringWrite)
+set_tests_properties(regression.damBreakFoam.killDuringWrite PROPERTIES LABELS regression TIMEOUT 300)
+
 # dropletSolver: a bad surfaceTension entry fails before any particle is read.
 add_test(NAME regression.dropletSolver.unknownSurfaceTension
          COMMAND ${expect} "Unknown surfaceTension 'cfs' in constant/physicalProperties line 7, entry 'surfaceTension/type'; valid: csf.*did you mean 'csf'"
@@ -59,3 +66,13 @@ add_test(NAME regression.dropletSolver.negativeSigma
                  $<TARGET_FILE:dropletSolver> -case ${cases}/negativeSigma)
 set_tests_properties(regression.dropletSolver.unknownSurfaceTension regression.dropletSolver.negativeSigma
     PROPERTIES LABELS regression)
+
+# Malformed input (issue: stress tests): seeded mutations of every tutorial dictionary and of the
+# generated 0/fluid.vtp; each run must end with exit 0 or libsph's error naming the file, never
+# a crash, an unexpected exception or a hang. A bounded number here; more with --mutations.
+add_test(NAME regression.fuzzCases
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fuzzCases.py
+                 --bin ${PROJECT_BINARY_DIR}/bin --source ${PROJECT_SOURCE_DIR}
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/fuzzCases --mutations 6 --seed 1 --jobs 2
+                 --report ${CMAKE_CURRENT_BINARY_DIR}/fuzzCases/report.txt)
+set_tests_properties(regression.fuzzCases PROPERTIES LABELS regression TIMEOUT 900)

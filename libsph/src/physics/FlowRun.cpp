@@ -141,14 +141,17 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     wallPvd.load();
     fluidPvd.truncateAfter(s.time);
     wallPvd.truncateAfter(s.time);
+    // Walls first: fluid.vtp is what makes a time directory a restart point (startFrom
+    // latestTime looks for it), so a run killed between the two files never leaves a directory
+    // that would restart without its walls.
     auto writeState = [&](FluidSystem<Dim>& w) {
         const std::string name = time.timeName(w.time);
-        writeVtp(c.path(name + "/fluid.vtp"), w.fluid, w.time);
-        fluidPvd.add(w.time, name + "/fluid.vtp");
         if (w.wall.size() > 0) {
             writeVtp(c.path(name + "/wall.vtp"), w.wall, w.time);
             wallPvd.add(w.time, name + "/wall.vtp");
         }
+        writeVtp(c.path(name + "/fluid.vtp"), w.fluid, w.time);
+        fluidPvd.add(w.time, name + "/fluid.vtp");
     };
 
     const std::size_t nParticles = s.fluid.size() + s.wall.size();
