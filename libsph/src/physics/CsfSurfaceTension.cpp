@@ -1,5 +1,5 @@
 // Continuum surface force with corrected normals and curvature (`csf`), see CsfSurfaceTension.hpp.
-// Keywords: type, sigma, reliableNormal, freeSurface.
+// Keywords: type, sigma, reliableNormal, freeSurface, maxCurvature, curvatureSmoothing.
 #include "CsfSurfaceTension.hpp"
 
 #include "sph/core/Error.hpp"
@@ -19,8 +19,16 @@ Csf::Csf(const Dictionary& dict, const Dictionary& correction)
     : SurfaceTensionOf(dict), correction_(Correction::New(correction)),
       reliableNormal_(dict.getOrDefault<Real>("reliableNormal", 0.05)),
       freeSurface_(dict.getOrDefault<Real>("freeSurface", 0.9)),
-      centroidShift_(correction_->usesMatrices())
+      centroidShift_(correction_->usesMatrices()),
+      maxCurvature_(dict.getOrDefault<Real>("maxCurvature", 0.5)),
+      smoothing_(dict.getOrDefault<int>("curvatureSmoothing", 0))
 {
+    if (!(maxCurvature_ > 0)) {
+        dict.error("maxCurvature", "maxCurvature must be positive: |kappa| h is clipped to it");
+    }
+    if (smoothing_ < 0) {
+        dict.error("curvatureSmoothing", "curvatureSmoothing (passes of the curvature average) must not be negative");
+    }
     if (!(reliableNormal_ > 0)) {
         dict.error("reliableNormal", "reliableNormal must be positive: a normal n is reliable where |n| h exceeds it");
     }
@@ -97,30 +105,76 @@ void Csf::accelerate(FluidSystem<Dim>& s, const PairData<Dim>& p, std::vector<Ve
     }
     correction_->computeMasked(p, w.keep, w.restricted);
 
-    // 5. kappa, moved from the centroid of the restricted neighbourhood back to x_i, and the
-    //    force sigma kappa n^ delta with the surface delta of the smoothed colour.
+    // 5. kappa, moved from the centroid of the restricted neighbourhood back to x_i.
+    w.kappa.assign(n, 0.0);
+#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+    for (Index i = 0; i < ni; ++i) {
+        const std::size_t ii = std::size_t(i);
+        if (!w.reliable[ii]) continue;
+        Real div = 0.0, sumW = 0.0;
+        Vec<Dim> centroid = Vec<Dim>::Zero();
+        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+            const std::size_t kk = std::size_t(k);
+            if (!w.keep[kk]) continue;
+            div += w.restricted.b[kk].dot(w.unitNormal[std::size_t(list.neighbours[kk])] - w.unitNormal[ii]);
+            const Real wv = p.W[kk] * p.V[kk];
+            centroid += wv * p.dx[kk];
+            sumW += wv;
+        }
+        Real kappa = -div;
+        if (centroidShift_ && sumW > 0) {
+            const Real shift = w.unitNormal[ii].dot(centroid) / sumW; // > 0: centroid inside
+            const Real denominator = 1.0 + kappa * shift / Real(std::max(Dim - 1, 1));
+            if (denominator > 0.5) kappa /= denominator; // a shift comparable to 1/kappa: leave it
+        }
+        // A resolved curvature is below 1/h; beyond it kappa is the noise of a particle-scale
+        // wrinkle or an unresolved corner or jet, whose force would only feed the wrinkle.
+        const Real bound = maxCurvature_ / p.h[ii];
+        w.kappa[ii] = std::clamp(kappa, -bound, bound);
+    }
+
+    // 6. Smoothing: Shepard averages of kappa over the reliable-normal neighbours (the kept
+    //    pairs of step 4). The divergence of a unit normal is a second derivative of the particle
+    //    positions, so particle-scale disorder of the surface gives kappa an error of order
+    //    (disorder) / h^2, which the force turns into acceleration of that disorder; averaging over
+    //    the support removes it while keeping curvatures resolved by the support (1/R).
+    //    Off by default (curvatureSmoothing 0). Measured on the square droplet (cubic spline,
+    //    kgf): a plain average ran the default case (dx 1/40 mm) to 15 ms instead of 5.4 ms but
+    //    biased the static disc's kappa by +3.4%; with kappa_j moved to x_i as below the disc is
+    //    unbiased and the coarse case (dx 1/20 mm) runs 10 ms (kinetic energy 5% of its peak),
+    //    but the default case stops at 3.8 ms. Neither is a fix; kept as an option to study.
+    for (int pass = 0; pass < smoothing_; ++pass) {
+        w.smoothed.assign(n, 0.0);
+#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+        for (Index i = 0; i < ni; ++i) {
+            const std::size_t ii = std::size_t(i);
+            if (!w.reliable[ii]) continue;
+            Real sum = 0.0, sumW = 0.0;
+            for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+                const std::size_t kk = std::size_t(k);
+                if (!w.keep[kk]) continue;
+                // kappa_j moved along the normal to x_i (the parallel-curve relation of step 5):
+                // the reliable neighbours lie on the inner side, where a convex surface's level
+                // sets are more curved, and a plain average would bias kappa up (+3.4% on a
+                // static disc at R = 11 dx).
+                const Real kj = w.kappa[std::size_t(list.neighbours[kk])];
+                const Real denominator = 1.0 + kj * w.unitNormal[ii].dot(p.dx[kk]) / Real(std::max(Dim - 1, 1));
+                const Real wv = p.W[kk] * p.V[kk];
+                sum += wv * (denominator > 0.5 ? kj / denominator : kj);
+                sumW += wv;
+            }
+            w.smoothed[ii] = sumW > 0 ? sum / sumW : w.kappa[ii];
+        }
+        std::swap(w.kappa, w.smoothed);
+    }
+
+    // 7. The force sigma kappa n^ delta with the surface delta of the smoothed colour.
     const Real scale = sigma() / (1.0 - surfaceColour);
 #pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
     for (Index i = 0; i < ni; ++i) {
         const std::size_t ii = std::size_t(i);
-        Real kappa = 0.0;
+        const Real kappa = w.kappa[ii];
         if (w.reliable[ii]) {
-            Real div = 0.0, sumW = 0.0;
-            Vec<Dim> centroid = Vec<Dim>::Zero();
-            for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
-                const std::size_t kk = std::size_t(k);
-                if (!w.keep[kk]) continue;
-                div += w.restricted.b[kk].dot(w.unitNormal[std::size_t(list.neighbours[kk])] - w.unitNormal[ii]);
-                const Real wv = p.W[kk] * p.V[kk];
-                centroid += wv * p.dx[kk];
-                sumW += wv;
-            }
-            kappa = -div;
-            if (centroidShift_ && sumW > 0) {
-                const Real shift = w.unitNormal[ii].dot(centroid) / sumW; // > 0: centroid inside
-                const Real denominator = 1.0 + kappa * shift / Real(std::max(Dim - 1, 1));
-                if (denominator > 0.5) kappa /= denominator; // a shift comparable to 1/kappa: leave it
-            }
             const Real delta = std::max(w.unitNormal[ii].dot(w.gradient[ii]), Real(0));
             acceleration[ii] += (scale * kappa * delta / f.density[ii]) * w.unitNormal[ii];
         }

@@ -49,7 +49,9 @@
 // cancels it, so sum_i m_i a_i over half a drop is the 2 sigma of Young-Laplace (unit test
 // ForceOnHalfTheDiscIsTwoSigma; the droplet tutorial measures the Laplace pressure).
 //
-// Keywords: type csf; sigma (N/m, > 0); reliableNormal (0.05, > 0); freeSurface (0.9, in (0, 1)).
+// Keywords: type csf; sigma (N/m, > 0); reliableNormal (0.05, > 0); freeSurface (0.9, in (0, 1));
+// maxCurvature (0.5: |kappa| h is clipped to it, > 0); curvatureSmoothing (0: passes of a Shepard
+// average of kappa over the reliable-normal neighbours, >= 0; see the .cpp for measurements).
 #include "sph/corrections/Correction.hpp"
 #include "sph/physics/SurfaceTension.hpp"
 
@@ -70,7 +72,7 @@ public:
 private:
     template <int Dim>
     struct Work {
-        std::vector<Real> colour;
+        std::vector<Real> colour, kappa, smoothed;
         std::vector<Vec<Dim>> gradient, unitNormal;
         std::vector<std::uint8_t> reliable;
         PairMask keep;
@@ -81,6 +83,8 @@ private:
     Real reliableNormal_;
     Real freeSurface_;
     bool centroidShift_;
+    Real maxCurvature_;
+    int smoothing_;
     std::tuple<Work<1>, Work<2>, Work<3>> work_;
 };
 
