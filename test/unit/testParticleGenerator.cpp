@@ -535,3 +535,34 @@ TEST(ParticleGenerator, HydrostaticNeedsGravityAndFreeSurface)
     e = error2D(badChoice, "pressure hydrostatc");
     EXPECT_NE(e.find("did you mean 'hydrostatic'"), std::string::npos) << e;
 }
+
+// Initial disorder: each component moved by at most jitter dx, reproducible for a seed, other
+// seeds give other particles, the mean displacement is about 0 and its spread jitter dx / sqrt(3).
+TEST(ParticleGenerator, JitterIsBoundedSeededAndUnbiased)
+{
+    const double dx = 0.02;
+    auto text = [&](const std::string& extra) {
+        return "dimension 2; dx " + num(dx) + "; fluid { blocks ( { min (0 0); max (1 1); } ); " + extra + " }";
+    };
+    const auto lattice = generate<2>(text(""));
+    const auto a = generate<2>(text("jitter 0.3; seed 5;"));
+    const auto b = generate<2>(text("jitter 0.3; seed 5;"));
+    const auto c = generate<2>(text("jitter 0.3; seed 6;"));
+    ASSERT_EQ(a.fluid.size(), lattice.fluid.size());
+    double worst = 0.0, mean = 0.0, square = 0.0, differ = 0.0;
+    for (std::size_t i = 0; i < a.fluid.size(); ++i) {
+        const Vec<2> d = a.fluid.position[i] - lattice.fluid.position[i];
+        worst = std::max(worst, d.cwiseAbs().maxCoeff());
+        mean += d.sum();
+        square += d.squaredNorm();
+        EXPECT_EQ(a.fluid.position[i], b.fluid.position[i]);
+        differ = std::max(differ, (a.fluid.position[i] - c.fluid.position[i]).norm());
+    }
+    const double n = 2.0 * double(a.fluid.size());
+    EXPECT_LE(worst, 0.3 * dx);
+    EXPECT_GT(worst, 0.25 * dx);
+    EXPECT_NEAR(mean / n, 0.0, 0.02 * dx);
+    EXPECT_NEAR(std::sqrt(square / n), 0.3 * dx / std::sqrt(3.0), 0.01 * dx);
+    EXPECT_GT(differ, 0.1 * dx);
+    EXPECT_NE(error2D(text("jitter 0.6;"), "jitter").find("jitter must be in [0, 0.4]"), std::string::npos);
+}

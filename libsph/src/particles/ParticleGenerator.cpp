@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -436,6 +437,21 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
     } else if (fluidDict.found("freeSurface")) {
         fluidDict.error("freeSurface", "freeSurface is only used with pressure hydrostatic");
     }
+    // Initial disorder: every fluid particle displaced by jitter * dx * u, u uniform in
+    // [-1, 1)^Dim, from a seeded SplitMix64 stream (the same on every platform).
+    const Real jitter = fluidDict.getOrDefault<Real>("jitter", 0.0);
+    if (!(jitter >= 0.0 && jitter <= 0.4)) {
+        fluidDict.error("jitter", "jitter must be in [0, 0.4] (particle spacings): larger "
+                                  "displacements can put particles into the walls or onto each other");
+    }
+    std::uint64_t state = std::uint64_t(fluidDict.getOrDefault<int>("seed", 1));
+    auto uniform = [&state]() { // in [-1, 1)
+        std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+        z ^= z >> 31;
+        return Real(z >> 11) * 0x1.0p-52 - 1.0;
+    };
     const bool hasBlocks = fluidDict.found("blocks");
     const bool hasShapes = fluidDict.found("shapes");
     fluidDict.checkUnknownKeys({});
@@ -530,16 +546,19 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
     f.resize(fluid.position.size());
     for (std::size_t i = 0; i < f.size(); ++i) {
         f.position[i] = fluid.position[i];
+        if (jitter > 0.0) {
+            for (int d = 0; d < Dim; ++d) f.position[i][d] += jitter * dx * uniform();
+        }
         f.velocity[i] = fluid.velocity[i];
         f.mass[i] = mass;
         if (hydrostatic) {
-            const Real height = -fluid.position[i].dot(gHat);
+            const Real height = -f.position[i].dot(gHat);
             const Real p = p0 + rho0 * gNorm * std::max<Real>(0, freeSurface - height);
             const Real rho = eos->density(p);
             if (!(rho > 0) || !std::isfinite(rho)) {
                 fluidDict.error("pressure", "The equation of state has no density for the "
                                             "hydrostatic pressure " + num(p) + " at "
-                                                + vecStr<Dim>(fluid.position[i]));
+                                                + vecStr<Dim>(f.position[i]));
             }
             f.pressure[i] = p;
             f.density[i] = rho;
