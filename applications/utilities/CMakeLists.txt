@@ -1,2 +1,3 @@
 sph_add_application(sphInfo SOURCES sphInfo/sphInfo.cpp)
 sph_add_application(generateParticles SOURCES generateParticles/generateParticles.cpp)
+sph_add_application(sphStability SOURCES sphStability/sphStability.cpp sphStability/StabilityRun.cpp)

@@ -76,3 +76,10 @@ add_test(NAME regression.fuzzCases
                  --work ${CMAKE_CURRENT_BINARY_DIR}/fuzzCases --mutations 6 --seed 1 --jobs 2
                  --report ${CMAKE_CURRENT_BINARY_DIR}/fuzzCases/report.txt)
 set_tests_properties(regression.fuzzCases PROPERTIES LABELS regression TIMEOUT 900)
+
+# sphStability: a small map with stable and guard-stopped runs, and a map of failing runs that
+# still completes.
+add_test(NAME regression.sphStability.damBreakMap
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stabilityMap.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/stabilityMap)
+set_tests_properties(regression.sphStability.damBreakMap PROPERTIES LABELS regression TIMEOUT 300)

@@ -46,6 +46,7 @@ const std::map<std::string, std::string> caseLocation{
     {"sphSolution", "system/sphSolution"},
     {"particleDict", "system/particleDict"},
     {"consistencyDict", "system/consistencyDict"},
+    {"stabilityDict", "system/stabilityDict"},
     {"physicalProperties", "constant/physicalProperties"},
     {"g", "constant/g"},
 };

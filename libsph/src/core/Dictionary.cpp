@@ -599,4 +599,18 @@ std::string toWord(const Value& v, const Dictionary& d, const std::string& key)
 
 } // namespace detail
 
+std::vector<const Dictionary*> Dictionary::dictList(const std::string& key) const
+{
+    const Entry& e = entry(key);
+    if (e.isDict() || e.values.size() != 1 || !e.values[0].isList()) {
+        error(key, "Entry '" + key + "' must be a list of dictionaries", "write " + key + " ( { ... } { ... } );");
+    }
+    std::vector<const Dictionary*> out;
+    for (const Value& item : e.values[0].items) {
+        if (!item.isDict()) detail::wrongType(item, *this, key, "a dictionary { ... } in the list");
+        out.push_back(item.dict.get());
+    }
+    return out;
+}
+
 } // namespace sph

@@ -45,21 +45,6 @@ std::string vecStr(const Vec<Dim>& x)
 
 const char* axisName(int a) { return a == 0 ? "x" : a == 1 ? "y" : "z"; }
 
-// The dictionaries of an entry `key ( { ... } { ... } );`.
-std::vector<const Dictionary*> dictList(const Dictionary& d, const std::string& key)
-{
-    const Entry& e = d.entry(key);
-    if (e.isDict() || e.values.size() != 1 || !e.values[0].isList()) {
-        d.error(key, "Entry '" + key + "' must be a list of dictionaries",
-                "write " + key + " ( { ... } { ... } );");
-    }
-    std::vector<const Dictionary*> out;
-    for (const Value& item : e.values[0].items) {
-        if (!item.isDict()) detail::wrongType(item, d, key, "a dictionary { ... } in the list");
-        out.push_back(item.dict.get());
-    }
-    return out;
-}
 
 // An error about a whole region (a dictionary in a list): "<what> in system/particleDict line 9,
 // entry 'fluid/blocks'; <detail>".
@@ -465,7 +450,7 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
     // ---- walls ------------------------------------------------------------------------------
     std::vector<WallBox<Dim>> boxes;
     if (hasWalls) {
-        for (const Dictionary* d : dictList(pd, "walls")) {
+        for (const Dictionary* d : pd.dictList("walls")) {
             d->getChoice("type", {"box"});
             boxes.push_back(readWallBox<Dim>(*d, dx));
             generateWallBox<Dim>(boxes.back(), dx, gen.addRegion("wall box", *d), gen);
@@ -474,7 +459,7 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
 
     // ---- fluid blocks -----------------------------------------------------------------------
     if (hasBlocks) {
-        for (const Dictionary* d : dictList(fluidDict, "blocks")) {
+        for (const Dictionary* d : fluidDict.dictList("blocks")) {
             const auto [lo, hi] = readBounds<Dim>(*d);
             const Vec<Dim> v = d->getOrDefault<Vec<Dim>>("velocity", fluidVelocity);
             d->checkUnknownKeys({});
@@ -499,7 +484,7 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
 
     // ---- fluid shapes -----------------------------------------------------------------------
     if (hasShapes) {
-        for (const Dictionary* d : dictList(fluidDict, "shapes")) {
+        for (const Dictionary* d : fluidDict.dictList("shapes")) {
             d->getChoice("type", {"circle", "sphere"});
             const Vec<Dim> centre = d->get<Vec<Dim>>("centre");
             const Real radius = d->get<Real>("radius");

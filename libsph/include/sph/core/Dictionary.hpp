@@ -74,6 +74,8 @@ public:
     const Entry& entry(const std::string& key) const; // throws naming the file and the dictionary
     const Dictionary& subDict(const std::string& key) const;
     const Dictionary* findSubDict(const std::string& key) const;
+    // The dictionaries of an entry `key ( { ... } { ... } );` (an error names anything else).
+    std::vector<const Dictionary*> dictList(const std::string& key) const;
     std::vector<std::string> keys() const; // in file order
 
     template <class T> T get(const std::string& key) const;
