@@ -3,7 +3,7 @@
 
     benchmarkDamBreak.py [--build build] [--dx 0.02 0.01 0.005] [--threads 1 2]
                          [--corrections none cspm fpm kgf] [--start 0.3] [--window 0.02]
-                         [--frontThreads 2] [--out benchmarks/damBreak.csv]
+                         [--frontThreads 2] [--repeat 3] [--noFront] [--out benchmarks/damBreak.csv]
 
 For every dx and correction, tutorials/damBreakFoam/damBreak2D runs (in a scratch copy) to
 t = 0.6 s (T = 3.8) on --frontThreads threads; its surge front gives the mean relative error
@@ -14,7 +14,10 @@ speed of the whole run. Then, for each thread count, the run restarts from the t
 particle-steps and interactions per second. One CSV row per (dx, correction, threads): dx, threads,
 correction, particles (fluid + wall), steps, seconds, particleStepsPerSecond,
 interactionsPerSecond, costVsNone (time per step relative to none at the same dx and threads),
-frontError, wholeRunParticleStepsPerSecond, outcome. Standard library only.
+frontError, wholeRunParticleStepsPerSecond, outcome. Each speed run is repeated --repeat times and
+the fastest kept (on a shared virtual machine the spread is +-25%; the fastest is the least
+disturbed); medianParticleStepsPerSecond gives the median. --noFront stops the first run at
+--start instead (no front error, faster). Standard library only.
 """
 import argparse
 import csv
@@ -62,6 +65,8 @@ def main():
     ap.add_argument("--start", default="0.3")
     ap.add_argument("--window", default="0.02")
     ap.add_argument("--frontThreads", default="2")
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--noFront", action="store_true")
     ap.add_argument("--out", default=os.path.join(ROOT, "benchmarks", "damBreak.csv"))
     a = ap.parse_args()
     bindir = os.path.join(os.path.abspath(a.build), "bin")
@@ -77,12 +82,13 @@ def main():
                 rc, out = run([os.path.join(bindir, "generateParticles")] + sets, 1, case)
                 if rc != 0:
                     sys.exit(out)
-                # The accuracy run, 0 -> 0.6 s.
-                rc, out = run([os.path.join(bindir, "damBreakFoam")] + sets + ["-set", "system/controlDict:endTime=0.6"],
+                # The accuracy run, 0 -> 0.6 s (or only to the start of the speed runs).
+                first = a.start if a.noFront else "0.6"
+                rc, out = run([os.path.join(bindir, "damBreakFoam")] + sets + ["-set", f"system/controlDict:endTime={first}"],
                               a.frontThreads, case)
                 front, whole = "", speed(out).get("particleStepsPerSecond", "")
                 outcome = "ok" if rc == 0 else "stopped: " + out.strip().splitlines()[-1][:120]
-                if rc == 0:
+                if rc == 0 and not a.noFront:
                     _, fout = run([sys.executable, os.path.join(HERE, "frontError.py"),
                                    os.path.join(case, "postProcessing", "surgeFront", "0", "surgeFront.dat")], 1, case)
                     f = re.search(r"T in \[.*\]: ([0-9.]+)%", fout)
@@ -94,16 +100,23 @@ def main():
                            "outcome": outcome}
                     if rc == 0:
                         end = f"{float(a.start) + float(a.window):.6g}"
-                        rc2, out2 = run([os.path.join(bindir, "damBreakFoam")] + sets
-                                        + ["-set", f"system/controlDict:startTime={a.start}",
-                                           "-set", f"system/controlDict:endTime={end}",
-                                           "-set", f"system/controlDict:writeInterval={a.window}"], threads, case)
-                        row.update(speed(out2))
-                        if rc2 != 0:
-                            row["outcome"] = "speed run stopped: " + out2.strip().splitlines()[-1][:120]
-                        for d in os.listdir(case):  # keep the start directory for the next thread count
-                            if re.fullmatch(r"[0-9.e+-]+", d) and abs(float(d) - float(end)) < 1e-9:
-                                shutil.rmtree(os.path.join(case, d))
+                        samples = []
+                        for _ in range(a.repeat):
+                            rc2, out2 = run([os.path.join(bindir, "damBreakFoam")] + sets
+                                            + ["-set", f"system/controlDict:startTime={a.start}",
+                                               "-set", f"system/controlDict:endTime={end}",
+                                               "-set", f"system/controlDict:writeInterval={a.window}"], threads, case)
+                            if rc2 != 0:
+                                row["outcome"] = "speed run stopped: " + out2.strip().splitlines()[-1][:120]
+                                break
+                            samples.append(speed(out2))
+                            for d in os.listdir(case):  # keep the start directory for the next run
+                                if re.fullmatch(r"[0-9.e+-]+", d) and abs(float(d) - float(end)) < 1e-9:
+                                    shutil.rmtree(os.path.join(case, d))
+                        if samples:
+                            samples.sort(key=lambda x: float(x["particleStepsPerSecond"]))
+                            row.update(samples[-1])
+                            row["medianParticleStepsPerSecond"] = samples[len(samples) // 2]["particleStepsPerSecond"]
                     rows.append(row)
                     print(", ".join(f"{k} {v}" for k, v in row.items()), flush=True)
                 shutil.rmtree(case)
@@ -119,7 +132,8 @@ def main():
             r["costVsNone"] = f"{b / float(r['particleStepsPerSecond']):.2f}"
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
     fields = ["dx", "threads", "correction", "particles", "steps", "seconds", "particleStepsPerSecond",
-              "interactionsPerSecond", "costVsNone", "frontError", "wholeRunParticleStepsPerSecond", "outcome"]
+              "medianParticleStepsPerSecond", "interactionsPerSecond", "costVsNone", "frontError",
+              "wholeRunParticleStepsPerSecond", "outcome"]
     with open(a.out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()

@@ -115,10 +115,11 @@ double curvatureError(const fs::path& shape)
     return std::abs(rows.back()[2] * rows.back()[7] - 1.0);
 }
 
-// Fluid particles of the run's last output outside every wall box of its particleDict (through
-// a wall; walls are `type box` with inner faces min and max), or -1 if it cannot be told.
+// Fluid particles of the run's last output outside every wall box of its particleDict by more
+// than dx/2, i.e. beyond the centres of the first wall layer (through a wall; walls are
+// `type box` with inner faces min and max), or -1 if it cannot be told.
 template <int Dim>
-int throughWalls(Case& run)
+int throughWalls(Case& run, double dx)
 {
     std::vector<std::pair<Vec<Dim>, Vec<Dim>>> boxes;
     const Dictionary& pd = run.dict("system/particleDict");
@@ -134,18 +135,20 @@ int throughWalls(Case& run)
     int outside = 0;
     for (const Vec<Dim>& x : fluid.position) {
         bool inside = false;
-        for (const auto& [lo, hi] : boxes) inside = inside || ((x - lo).minCoeff() >= 0 && (hi - x).minCoeff() >= 0);
+        for (const auto& [lo, hi] : boxes) {
+            inside = inside || ((x - lo).minCoeff() >= -0.5 * dx && (hi - x).minCoeff() >= -0.5 * dx);
+        }
         outside += inside ? 0 : 1;
     }
     return outside;
 }
 
-int throughWalls(const fs::path& dir)
+int throughWalls(const fs::path& dir, double dx)
 {
     try {
         Case run(dir);
         const int dim = run.dict("system/particleDict").getOrDefault<int>("dimension", 2);
-        return dim == 3 ? throughWalls<3>(run) : dim == 1 ? throughWalls<1>(run) : throughWalls<2>(run);
+        return dim == 3 ? throughWalls<3>(run, dx) : dim == 1 ? throughWalls<1>(run, dx) : throughWalls<2>(run, dx);
     } catch (const Error&) {
         return -1;
     }
@@ -224,7 +227,7 @@ RunResult finishRun(const Driver& d, const RunSettings& s, int status, bool time
     } else if (WEXITSTATUS(status) == 1 && message.find("Stability guard") != std::string::npos) {
         if (message.find("left the domain") != std::string::npos) {
             r.outcome = "particleLoss";
-            r.detail = "left the domain";
+            r.detail = "domain"; // the domain guard
         } else {
             r.outcome = "guardStop";
             r.detail = message.find("density") != std::string::npos      ? "density"
@@ -252,8 +255,8 @@ RunResult finishRun(const Driver& d, const RunSettings& s, int status, bool time
                 r.detail = "total energy " + num(end) + " vs " + num(early);
             }
         }
-        // Wall penetration: fluid outside every wall box at the end.
-        if (const int n = throughWalls(dir); n > 0) {
+        // Wall penetration: fluid beyond the first wall layer at the end.
+        if (const int n = throughWalls(dir, s.dx); n > 0) {
             r.outcome = "particleLoss";
             r.detail = std::to_string(n) + " through the walls";
         }

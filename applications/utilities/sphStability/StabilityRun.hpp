@@ -20,7 +20,8 @@ struct RunSettings {
 // How a run ended (issue: stability maps):
 //   stable        reached endTime, total energy did not grow;
 //   guardStop     a stability guard stopped it (density band, non-finite state, time step);
-//   particleLoss  particles left the domain (the domain guard) or the fluid lost particles;
+//   particleLoss  particles left the domain (the domain guard) or went through a wall (beyond
+//                 the centres of the first wall layer at the end);
 //   energyGrowth  reached endTime, but E(end) > (1 + energyGrowth) max E over the first quarter;
 //   crash         any other failure: a signal, an unexpected error, the time limit.
 struct RunResult {

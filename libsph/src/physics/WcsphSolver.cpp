@@ -290,7 +290,15 @@ void WcsphSolver<Dim>::rebuildNeighbours()
     auto& w = s_.wall;
     const std::size_t nf = f.size(), nw = w.size();
     const Real reach = radius_ + skin_;
-    sortByCell(f, reach);
+    // Particles move less than a skin between searches, so the cell order stays good for many
+    // of them: re-sort (a serial permutation of every field) at the searches after an output and
+    // at every sortEvery-th search in between. The schedule counts from the last output, so a
+    // restart from an output sorts at the same steps as the uninterrupted run.
+    constexpr int sortEvery = 8;
+    if (rebuild_ || ++searchesSinceSort_ >= sortEvery) {
+        sortByCell(f, reach);
+        searchesSinceSort_ = 0;
+    }
     x_.resize(nf + nw);
     std::copy(f.position.begin(), f.position.end(), x_.begin());
     std::copy(w.position.begin(), w.position.end(), x_.begin() + Index(nf));

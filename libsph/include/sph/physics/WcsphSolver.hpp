@@ -167,6 +167,7 @@ private:
     Real skin_ = 0.0;
     bool rebuild_ = true;
     std::size_t rebuilds_ = 0;
+    int searchesSinceSort_ = 0;
     std::vector<Vec<Dim>> x_, v_;
     std::vector<Real> rho_, p_, m_;
     PairData<Dim> pairs_;
