@@ -22,7 +22,11 @@ void Energy::writeRow(const FluidSystem<Dim>& s)
     const Real g = s.gravity.norm();
     Real kinetic = 0.0;
     Real potential = 0.0;
-    for (std::size_t i = 0; i < f.size(); ++i) {
+    const Index n = Index(f.size());
+    // Every step, so in parallel (the sums' last bits then depend on the thread count).
+#pragma omp parallel for reduction(+ : kinetic, potential) schedule(static) if (n >= 4096)
+    for (Index k = 0; k < n; ++k) {
+        const std::size_t i = std::size_t(k);
         kinetic += 0.5 * f.mass[i] * f.velocity[i].squaredNorm();
         // m |g| (height - reference), height = -g.x/|g|; written without dividing by |g|.
         potential += f.mass[i] * (-s.gravity.dot(f.position[i]) - g * referenceLevel_);

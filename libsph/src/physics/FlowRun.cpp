@@ -51,35 +51,48 @@ std::string describe(const ParticleSet<Dim>& set, std::size_t i)
     return ss.str();
 }
 
-// The first guard the state violates, or nothing.
+// The first guard the state violates, or nothing. The scan is parallel (the first violating
+// particle by index, whatever the thread count); only that particle's message is built.
 template <int Dim>
 std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphSettings& st)
 {
     const auto& f = s.fluid;
     const auto& neighbours = f.integer("neighbours");
-    for (std::size_t i = 0; i < f.size(); ++i) {
-        const bool finite = f.position[i].allFinite() && f.velocity[i].allFinite() && std::isfinite(f.density[i]);
-        if (!finite) {
-            return "non-finite state (position, velocity or density is NaN or Inf) of " + describe(f, i);
-        }
-        // The density band is a test of the bulk and the free surface: a splash (a droplet of a
-        // few particles, fewer than splashNeighbours neighbours) may expand without failing the run.
+    auto finite = [&](std::size_t i) {
+        return f.position[i].allFinite() && f.velocity[i].allFinite() && std::isfinite(f.density[i]);
+    };
+    // The density band is a test of the bulk and the free surface: a splash (a droplet of a few
+    // particles, fewer than splashNeighbours neighbours) may expand without failing the run.
+    auto outsideBand = [&](std::size_t i) {
         const Real r = f.density[i] / s.rho0;
-        if ((r < st.densityMin || r > st.densityMax) && neighbours[i] >= st.splashNeighbours) {
-            std::ostringstream ss;
-            ss << "density " << f.density[i] << " (" << r << " rho0) outside the guard band (" << st.densityMin
-               << " " << st.densityMax << ") of " << describe(f, i);
-            return ss.str();
-        }
-        if (st.hasDomain) {
-            for (int d = 0; d < Dim; ++d) {
-                if (f.position[i][d] < st.domainMin[std::size_t(d)] || f.position[i][d] > st.domainMax[std::size_t(d)]) {
-                    return "particle left the domain (system/sphSolution guards/domain): " + describe(f, i);
-                }
+        return (r < st.densityMin || r > st.densityMax) && neighbours[i] >= st.splashNeighbours;
+    };
+    auto outsideDomain = [&](std::size_t i) {
+        if (!st.hasDomain) return false;
+        for (int d = 0; d < Dim; ++d) {
+            if (f.position[i][d] < st.domainMin[std::size_t(d)] || f.position[i][d] > st.domainMax[std::size_t(d)]) {
+                return true;
             }
         }
+        return false;
+    };
+    const Index n = Index(f.size());
+    Index first = n;
+#pragma omp parallel for reduction(min : first) schedule(static) if (n >= 1024)
+    for (Index i = 0; i < n; ++i) {
+        const std::size_t k = std::size_t(i);
+        if (!finite(k) || outsideBand(k) || outsideDomain(k)) first = std::min(first, i);
     }
-    return std::nullopt;
+    if (first == n) return std::nullopt;
+    const std::size_t i = std::size_t(first);
+    if (!finite(i)) return "non-finite state (position, velocity or density is NaN or Inf) of " + describe(f, i);
+    if (outsideBand(i)) {
+        std::ostringstream ss;
+        ss << "density " << f.density[i] << " (" << f.density[i] / s.rho0 << " rho0) outside the guard band ("
+           << st.densityMin << " " << st.densityMax << ") of " << describe(f, i);
+        return ss.str();
+    }
+    return "particle left the domain (system/sphSolution guards/domain): " + describe(f, i);
 }
 
 template <int Dim>
