@@ -99,28 +99,27 @@ public:
         const int d = dim();
         for (std::size_t k = 0; k < n; ++k) {
             const Real invH = 1.0 / h[k];
-            const Real invHd = invHPow(invH);
-            const Real q = r[k] * invH;
-            const bool inside = r[k] < Shape::support * h[k] && q < Shape::support; // as W()
-            if (W) W[k] = inside ? alpha_ * Shape::w(q, d) * invHd : 0.0;
-            if (dWdr) dWdr[k] = inside ? alpha_ * Shape::dwdq(q, d) * invHd * invH : 0.0;
+            evaluatePair(k, r, invH, invHPow(invH), Shape::support * h[k], d, W, dWdr);
         }
     }
     void evaluateUniform(std::size_t n, const Real* r, Real h, Real* W, Real* dWdr) const override
     {
         const int d = dim();
-        const Real invH = 1.0 / h;
-        const Real invHd = invHPow(invH);
-        const Real cut = Shape::support * h;
-        for (std::size_t k = 0; k < n; ++k) {
-            const Real q = r[k] * invH;
-            const bool inside = r[k] < cut && q < Shape::support; // as W()
-            if (W) W[k] = inside ? alpha_ * Shape::w(q, d) * invHd : 0.0;
-            if (dWdr) dWdr[k] = inside ? alpha_ * Shape::dwdq(q, d) * invHd * invH : 0.0;
-        }
+        const Real invH = 1.0 / h, invHd = invHPow(invH), cut = Shape::support * h;
+        for (std::size_t k = 0; k < n; ++k) evaluatePair(k, r, invH, invHd, cut, d, W, dWdr);
     }
 
 private:
+    // Pair k from 1/h, (1/h)^dim and the support radius: the arithmetic of W() and dWdr().
+    void evaluatePair(std::size_t k, const Real* r, Real invH, Real invHd, Real cut, int d, Real* W,
+                      Real* dWdr) const
+    {
+        const Real q = r[k] * invH;
+        const bool inside = r[k] < cut && q < Shape::support; // as W()
+        if (W) W[k] = inside ? alpha_ * Shape::w(q, d) * invHd : 0.0;
+        if (dWdr) dWdr[k] = inside ? alpha_ * Shape::dwdq(q, d) * invHd * invH : 0.0;
+    }
+
     Real alpha_;
 };
 
