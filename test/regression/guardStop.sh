@@ -4,8 +4,8 @@
 # Usage: guardStop.sh SOURCE_DIR BUILD_DIR WORK_DIR
 set -u
 source=$1 build=$2 work=$3
-rm -rf "$work" && mkdir -p "$work" && cp -r "$source/tutorials/damBreakFoam/damBreak2D/." "$work/" && cd "$work" || exit 1
-SPH_PROJECT_DIR=$source ./Allclean > /dev/null 2>&1 # outputs of a run in the source tree
+. "$source/test/copyTutorial.sh"
+copyTutorial "$source" tutorials/damBreakFoam/damBreak2D "$work" || exit 1
 "$build/bin/generateParticles" -set system/particleDict:dx=0.02 > log.generateParticles 2>&1 || { cat log.generateParticles; exit 1; }
 "$source/test/expectError.sh" "Stability guard in the step from time .* outside the guard band .* of fluid particle [0-9]+ at .*The last good state \(time [0-9.e-]+\) is in [0-9.e-]+/" \
     "$build/bin/damBreakFoam" -set system/particleDict:dx=0.02 -set system/sphSolution:timeStep/cfl=5 || exit 1

@@ -7,8 +7,8 @@
 # Usage: killDuringWrite.sh SOURCE_DIR BUILD_DIR WORK_DIR
 set -u
 source=$1 build=$2 work=$3
-rm -rf "$work" && mkdir -p "$work" && cp -r "$source/tutorials/damBreakFoam/damBreak2D/." "$work/" && cd "$work" || exit 1
-SPH_PROJECT_DIR=$source ./Allclean > /dev/null 2>&1
+. "$source/test/copyTutorial.sh"
+copyTutorial "$source" tutorials/damBreakFoam/damBreak2D "$work" || exit 1
 set_=(-set system/particleDict:dx=0.02 -set system/controlDict:writeInterval=0.001
       -set system/controlDict:endTime=1 -set system/controlDict:startFrom=latestTime)
 "$build/bin/generateParticles" "${set_[@]}" > log.generateParticles 2>&1 || { cat log.generateParticles; exit 1; }

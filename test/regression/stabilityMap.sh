@@ -5,8 +5,8 @@
 # Usage: stabilityMap.sh SOURCE_DIR BUILD_DIR WORK_DIR
 set -u
 source=$1 build=$2 work=$3
-rm -rf "$work" && mkdir -p "$work" && cp -r "$source/tutorials/damBreakFoam/damBreak2D/." "$work/" && cd "$work" || exit 1
-SPH_PROJECT_DIR=$source ./Allclean > /dev/null 2>&1
+. "$source/test/copyTutorial.sh"
+copyTutorial "$source" tutorials/damBreakFoam/damBreak2D "$work" || exit 1
 cat > system/stabilityDict <<DICT
 FoamFile { version 2.0; format ascii; class dictionary; object stabilityDict; }
 corrections (none fpm);
@@ -38,4 +38,27 @@ sed -i 's/^accuracy    none;/accuracy    none;\nset ("system\/sphSchemes:kernel\
 "$build/bin/sphStability" > log.sphStability2 2>&1 || { cat log.sphStability2; exit 1; }
 n=$(grep -c ",crash," "$csv")
 [ "$n" = 8 ] || { echo "expected 8 crash rows, got $n"; cat "$csv"; exit 1; }
+# The accuracy column: one run to 0.6 s (T = 3.8), its front error against frontError.py's.
+cat > system/stabilityDict <<DICT
+FoamFile { version 2.0; format ascii; class dictionary; object stabilityDict; }
+corrections (fpm);
+cfl         (0.25);
+dx          (0.05);
+endTime     0.6;
+accuracy    surgeFront;
+reference   "$source/etc/data/martinMoyce1952_front.csv";
+name        accuracy;
+DICT
+"$build/bin/sphStability" > log.sphStability3 2>&1 || { cat log.sphStability3; exit 1; }
+run=postProcessing/accuracy/runs/fpm_cubicSpline_cfl0.25_jitter0_dx0.05
+python3 - postProcessing/accuracy/stability.csv "$source/etc/scripts/frontError.py" "$run" <<'PY' || exit 1
+import csv, re, subprocess, sys
+row = list(csv.DictReader(open(sys.argv[1])))[0]
+assert row["outcome"] == "stable" and row["accuracy"], row
+out = subprocess.run([sys.executable, sys.argv[2], sys.argv[3] + "/postProcessing/surgeFront/0/surgeFront.dat"],
+                     capture_output=True, text=True).stdout
+expected = float(re.search(r"T in \[.*\]: ([0-9.]+)%", out).group(1)) / 100
+assert abs(float(row["accuracy"]) - expected) < 1e-4, (row["accuracy"], out)
+print("front error", row["accuracy"], "matches frontError.py", expected)
+PY
 echo "stabilityMap OK"

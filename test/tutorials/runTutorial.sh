@@ -5,11 +5,7 @@
 set -eu
 source=$1 build=$2 tutorial=$3 work=$4
 shift 4
-rm -rf "$work"
-mkdir -p "$work"
-cp -r "$source/$tutorial/." "$work/"
-cd "$work"
+. "$source/test/copyTutorial.sh"
+copyTutorial "$source" "$tutorial" "$work"
 export SPH_PROJECT_DIR=$source SPH_BUILD_DIR=$build
-# Clean what a run in the source tree left behind (outputs, a plugin's build directory).
-[ -x ./Allclean ] && ./Allclean > /dev/null 2>&1 || true
 ./Allrun "$@"
