@@ -83,3 +83,14 @@ add_test(NAME regression.sphStability.damBreakMap
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stabilityMap.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/stabilityMap)
 set_tests_properties(regression.sphStability.damBreakMap PROPERTIES LABELS regression TIMEOUT 300)
+
+# Bad input of this session's keywords: an unknown correction in a stability map (file, line,
+# valid choices, nearest match), and a Verlet skin out of range.
+add_test(NAME regression.sphStability.unknownCorrection
+         COMMAND ${expect} "Unknown correction 'fmp' in system/stabilityDict line 4, entry 'corrections'; valid: .*fpm.*did you mean 'fpm'"
+                 $<TARGET_FILE:sphStability> -case ${cases}/stabilityUnknownCorrection)
+# (on a generated copy of the tutorial: a clean checkout has no 0/)
+add_test(NAME regression.damBreakFoam.skinOutOfRange
+         COMMAND bash -c ". '${PROJECT_SOURCE_DIR}/test/copyTutorial.sh' && copyTutorial '${PROJECT_SOURCE_DIR}' tutorials/damBreakFoam/damBreak2D '${CMAKE_CURRENT_BINARY_DIR}/skinOutOfRange' && '$<TARGET_FILE:generateParticles>' -set system/particleDict:dx=0.05 > /dev/null && '${expect}' 'skin must be in \\[0, 2\\] \\(units of h\\) in command line -set system/sphSolution:neighbourSearch/skin' '$<TARGET_FILE:damBreakFoam>' -set system/particleDict:dx=0.05 -set system/sphSolution:neighbourSearch/skin=5")
+set_tests_properties(regression.sphStability.unknownCorrection regression.damBreakFoam.skinOutOfRange
+    PROPERTIES LABELS regression)
