@@ -30,18 +30,17 @@ set_tests_properties(regression.damBreakFoam.frontAgainstMartinMoyce PROPERTIES 
 set_tests_properties(tutorial.damBreakFoam.damBreak2D PROPERTIES FIXTURES_SETUP damBreak2D)
 
 # The square droplet, coarse (dx 1/20 mm, 400 particles) and short (10 ms, about 8 periods of
-# the n = 4 mode): it rounds (radiusMax - radiusMin falls below half its start), no particle
-# escapes (radiusMax < 1.5 R), and the kinetic energy decays below 30% of its peak.
+# the n = 4 mode): it rounds (radiusMax - radiusMin falls below half its start, and below 6% of
+# R; measured 2.5%), no particle escapes (radiusMax < 1.5 R), the kinetic energy decays below 2%
+# of its peak (0.7%) and the mean curvature is within 5% of 1/R (-3.9%; the default dx 1/40 mm
+# gives -1.3% at 50 ms).
 sph_add_tutorial_test(dropletSolver.squareDroplet tutorials/dropletSolver/squareDroplet TIMEOUT 300
     ARGS -set system/particleDict:dx=5e-5 -set system/controlDict:endTime=0.01)
 add_test(NAME regression.dropletSolver.squareDropletRounds
          COMMAND ${PROJECT_SOURCE_DIR}/etc/scripts/dropletCheck.py
                  ${CMAKE_CURRENT_BINARY_DIR}/dropletSolver.squareDroplet/postProcessing/dropletShape/0/dropletShape.dat
-                 --sigma 0.072 --rounds --max-radius-ratio 1.5 --max-energy-ratio 0.3)
+                 --sigma 0.072 --rounds --max-radius-ratio 1.5 --max-energy-ratio 0.02
+                 --max-roundness 0.06 --max-curvature-error 0.05)
 set_tests_properties(regression.dropletSolver.squareDropletRounds PROPERTIES LABELS regression
     DEPENDS tutorial.dropletSolver.squareDroplet FIXTURES_REQUIRED squareDroplet)
 set_tests_properties(tutorial.dropletSolver.squareDroplet PROPERTIES FIXTURES_SETUP squareDroplet)
-# Disabled until the droplet runs stably: at present jets form at the face centres and particles
-# are ejected at t = 5-7 ms (see the Droplet section of README.md); ctest lists them as Disabled.
-set_tests_properties(tutorial.dropletSolver.squareDroplet regression.dropletSolver.squareDropletRounds
-    PROPERTIES DISABLED TRUE)

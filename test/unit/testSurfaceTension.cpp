@@ -13,8 +13,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace {
@@ -35,9 +38,19 @@ struct Disc {
     sph::PairData<2> pairs;
     std::vector<Vec2> acceleration;
 
-    Disc(Real dx_, Real R_, Real hOverDx = 1.3) : dx(dx_), R(R_), h(hOverDx * dx_)
+    std::string kernelType;
+
+    Disc(Real dx_, Real R_, Real hOverDx = 1.3, std::string kernel_ = "cubicSpline")
+        : dx(dx_), R(R_), h(hOverDx * dx_), kernelType(std::move(kernel_))
+    {
+        build();
+    }
+
+    // (Re)builds the pair data from the current positions.
+    void build()
     {
         auto& f = s.fluid;
+        if (!f.position.empty()) return pairUp();
         for (int k = 0;; ++k) {
             const Real r = R - (k + 0.5) * dx;
             if (r < 0.5 * dx) {
@@ -57,7 +70,13 @@ struct Disc {
         std::fill(f.h.begin(), f.h.end(), h);
         s.dx = dx;
         s.rho0 = rho0;
-        const auto kernel = sph::Kernel::New(Dictionary::parse("type cubicSpline;", "test"), 2);
+        pairUp();
+    }
+    void pairUp()
+    {
+        auto& f = s.fluid;
+        const std::size_t np = f.position.size();
+        const auto kernel = sph::Kernel::New(Dictionary::parse("type " + kernelType + ";", "test"), 2);
         list = sph::findNeighbours<2>(f.position, kernel->radius(h));
         const std::vector<Real> V(np, dx * dx);
         sph::buildPairData<2>(*kernel, f.position, V, f.h, list, sph::PairSmoothing::Average, true, pairs);
@@ -65,9 +84,9 @@ struct Disc {
     }
 
     // Runs the model `csf` with correction `correction` on the disc.
-    void apply(const std::string& correction, Real sigma = 0.072)
+    void apply(const std::string& correction, Real sigma = 0.072, const std::string& extra = "")
     {
-        const Dictionary model = Dictionary::parse("type csf; sigma " + std::to_string(sigma) + ";",
+        const Dictionary model = Dictionary::parse("type csf; sigma " + std::to_string(sigma) + "; " + extra,
                                                    "constant/physicalProperties");
         const Dictionary corr = Dictionary::parse("type " + correction + ";", "system/sphSchemes");
         auto st = sph::SurfaceTension::New(model, corr);
@@ -83,7 +102,8 @@ struct CurvatureError {
     Real mean = 0.0, max = 0.0;
     int count = 0;
 };
-CurvatureError surfaceCurvatureError(const Disc& d)
+// interface: against 1/R (the disc's boundary, dx/2 outside the outer ring) rather than 1/r_i.
+CurvatureError surfaceCurvatureError(const Disc& d, bool interface = false)
 {
     const auto& kappa = d.s.fluid.scalar("curvature");
     const auto& surface = d.s.fluid.integer("freeSurface");
@@ -91,7 +111,7 @@ CurvatureError surfaceCurvatureError(const Disc& d)
     Real sum = 0.0;
     for (std::size_t i = 0; i < kappa.size(); ++i) {
         if (!surface[i]) continue;
-        const Real rel = kappa[i] * d.radius(i) - 1.0;
+        const Real rel = kappa[i] * (interface ? d.R : d.radius(i)) - 1.0;
         sum += rel;
         e.max = std::max(e.max, std::abs(rel));
         ++e.count;
@@ -158,6 +178,88 @@ TEST(SurfaceTension, ForceOnHalfTheDiscIsTwoSigma)
         // Measured +3%: the midpoint rule of the delta's profile at h = 1.3 dx.
         EXPECT_NEAR(fy / (-2.0 * sigma), 1.0, 0.05);
         EXPECT_NEAR(fx / sigma, 0.0, 1e-3); // no net force on the whole (nearly symmetric) disc
+    }
+}
+
+// `curvature surfaceFit`: the quadric fitted to the surface particles' positions, moved dx/2
+// outwards to the disc's boundary, gives its curvature 1/R within 1% on average with kgf normals, with the paper's kernel and
+// with the droplet tutorial's (Wendland C2, h = 1.5 dx); the force on half the disc is 2 sigma.
+TEST(SurfaceTension, DiscCurvatureFromTheSurfaceFit)
+{
+    for (const auto& [kernel, hOverDx] : {std::pair<std::string, Real>{"cubicSpline", 1.3}, {"wendlandC2", 1.5}}) {
+        Real coarser = 0.0;
+        for (const Real dx : {5e-5, 2.5e-5, 1.25e-5}) {
+            SCOPED_TRACE(kernel + " dx " + std::to_string(dx));
+            Disc d(dx, 0.56419e-3, hOverDx, kernel);
+            d.apply("kgf", 0.072, "curvature surfaceFit;");
+            const CurvatureError e = surfaceCurvatureError(d, true);
+            EXPECT_GT(e.count, int(6.0 * d.R / dx));
+            EXPECT_LT(e.mean, 0.01); // second order in dx: 0.7% at R = 11 dx, 0.04% at R = 45 dx
+            EXPECT_LT(e.max, 0.03);
+            std::printf("%s dx %g: mean %.4f max %.4f\n", kernel.c_str(), dx, e.mean, e.max);
+            if (coarser > 0) EXPECT_GT(coarser / e.mean, 3.0); // second order: 4 per halving
+            coarser = e.mean;
+            if (dx != 2.5e-5) continue;
+            Real fy = 0.0;
+            for (std::size_t i = 0; i < d.acceleration.size(); ++i) {
+                if (d.s.fluid.position[i].y() > 0) fy += d.s.fluid.mass[i] * d.acceleration[i].y();
+            }
+            std::printf("  force on half the disc / 2 sigma = %.4f\n", fy / (-2.0 * 0.072));
+            EXPECT_NEAR(fy / (-2.0 * 0.072), 1.0, 0.05);
+        }
+    }
+}
+
+// Why surfaceFit: push one particle of the outer ring outwards by dx/5. The fit reads a bump
+// (its curvature rises) and pulls it back harder; the divergence of the colour normals reads a
+// dent (the particle's own colour falls, and its neighbours' normals turn away from it), and
+// the force on the particle drops, which lets the bump grow.
+TEST(SurfaceTension, AnOutwardBumpIsPulledBackByTheSurfaceFit)
+{
+    for (const std::string mode : {"surfaceFit", "divergence"}) {
+        SCOPED_TRACE(mode);
+        Disc d(2.5e-5, 0.56419e-3, 1.5, "wendlandC2");
+        const std::size_t i = 0; // on the outer ring, at angle 0
+        d.apply("kgf", 0.072, "curvature " + mode + ";");
+        const Real before = d.s.fluid.scalar("curvature")[i];
+        const Real pullBefore = -d.acceleration[i].dot(d.s.fluid.position[i].normalized());
+        d.s.fluid.position[i] *= 1.0 + 0.2 * d.dx / d.radius(i);
+        d.build();
+        d.apply("kgf", 0.072, "curvature " + mode + ";");
+        const Real after = d.s.fluid.scalar("curvature")[i];
+        const Real pullAfter = -d.acceleration[i].dot(d.s.fluid.position[i].normalized());
+        if (mode == "surfaceFit") {
+            EXPECT_GT(after, 1.5 * before);
+            EXPECT_GT(pullAfter, 1.2 * pullBefore);
+        } else {
+            EXPECT_LT(after, before);
+        }
+    }
+}
+
+// zeroNetForce: on a disordered disc the particle sum of the surface force is not zero (the
+// curvature noise), and the model removes it, to round-off; `zeroNetForce no` keeps it.
+TEST(SurfaceTension, NoNetForceOnADisorderedDrop)
+{
+    Disc d(2.5e-5, 0.56419e-3, 1.5, "wendlandC2");
+    std::uint64_t state = 12345;
+    for (auto& x : d.s.fluid.position) {
+        for (int c = 0; c < 2; ++c) {
+            state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+            x[c] += 0.1 * d.dx * (Real(state >> 11) / Real(1ULL << 53) - 0.5);
+        }
+    }
+    d.build();
+    for (const bool zero : {true, false}) {
+        d.apply("kgf", 0.072, std::string("curvature surfaceFit; zeroNetForce ") + (zero ? "yes;" : "no;"));
+        Vec2 net = Vec2::Zero();
+        Real scale = 0.0;
+        for (std::size_t i = 0; i < d.acceleration.size(); ++i) {
+            net += d.s.fluid.mass[i] * d.acceleration[i];
+            scale += d.s.fluid.mass[i] * d.acceleration[i].norm();
+        }
+        if (zero) EXPECT_LT(net.norm(), 1e-12 * scale);
+        else EXPECT_GT(net.norm(), 1e-4 * scale);
     }
 }
 

@@ -1,8 +1,11 @@
 // Continuum surface force with corrected normals and curvature (`csf`), see CsfSurfaceTension.hpp.
-// Keywords: type, sigma, reliableNormal, freeSurface, maxCurvature, curvatureSmoothing.
+// Keywords: type, sigma, curvature, reliableNormal, freeSurface, maxCurvature, curvatureSmoothing,
+// zeroNetForce.
 #include "CsfSurfaceTension.hpp"
 
 #include "sph/core/Error.hpp"
+
+#include "SurfaceFitCurvature.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,7 +24,9 @@ Csf::Csf(const Dictionary& dict, const Dictionary& correction)
       freeSurface_(dict.getOrDefault<Real>("freeSurface", 0.9)),
       centroidShift_(correction_->usesMatrices()),
       maxCurvature_(dict.getOrDefault<Real>("maxCurvature", 0.5)),
-      smoothing_(dict.getOrDefault<int>("curvatureSmoothing", 0))
+      smoothing_(dict.getOrDefault<int>("curvatureSmoothing", 0)),
+      zeroNetForce_(dict.getOrDefault<bool>("zeroNetForce", true)),
+      surfaceFit_(dict.getChoice("curvature", {"divergence", "surfaceFit"}, "divergence") == "surfaceFit")
 {
     if (!(maxCurvature_ > 0)) {
         dict.error("maxCurvature", "maxCurvature must be positive: |kappa| h is clipped to it");
@@ -35,6 +40,66 @@ Csf::Csf(const Dictionary& dict, const Dictionary& correction)
     if (!(freeSurface_ > 0 && freeSurface_ < 1)) {
         dict.error("freeSurface", "freeSurface must lie in (0, 1): particles whose kernel sum is below it are on the free surface");
     }
+}
+
+template <int Dim>
+void Csf::fitCurvature(FluidSystem<Dim>& s, const PairData<Dim>& p)
+{
+    // Steps 4-5 with `curvature surfaceFit` (SurfaceFitCurvature.hpp): on each free-surface
+    // particle with a reliable normal, the curvature of the quadric fitted to the positions of
+    // the surface particles of its support; on the other reliable particles (the band below the
+    // surface) the kernel-weighted mean of their surface neighbours' curvatures. A surface
+    // particle whose neighbours do not determine a quadric (a splash) takes that mean as well;
+    // with no fitted neighbour its curvature is 0 (field `curvatureFallback` 1 on both).
+    Work<Dim>& w = std::get<Dim - 1>(work_);
+    const auto& freeSurface = s.fluid.integer("freeSurface");
+    const auto& list = *p.list;
+    const std::size_t n = p.targets();
+    const Index ni = Index(n);
+    w.kappa.assign(n, 0.0);
+    w.fitted.assign(n, 0);
+#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+    for (Index i = 0; i < ni; ++i) {
+        const std::size_t ii = std::size_t(i);
+        if (!w.reliable[ii] || !freeSurface[ii]) continue;
+        SurfaceFit<Dim> fit(w.unitNormal[ii], p.h[ii]);
+        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+            const std::size_t kk = std::size_t(k);
+            const std::size_t j = std::size_t(list.neighbours[kk]);
+            if (j == ii || freeSurface[j]) fit.add(p.dx[kk], p.W[kk]);
+        }
+        Real kappa = 0.0;
+        if (fit.curvature(kappa)) {
+            // The fit passes through the particles' centres; the surface, where the Laplace
+            // jump sits and against which R = sqrt(A / pi) is measured, lies half a spacing
+            // further out (the particles' volumes end there, as generateParticles places a
+            // block's outer row dx/2 inside its faces). The parallel-surface relation moves kappa
+            // there: without it kappa and the Laplace pressure are 1/(2R/dx) too large (+2.2%
+            // on the droplet tutorial).
+            const Real outwards = 0.5 * std::pow(s.fluid.mass[ii] / s.fluid.density[ii], 1.0 / Dim);
+            const Real denominator = 1.0 + kappa * outwards / Real(std::max(Dim - 1, 1));
+            if (denominator > 0.5) kappa /= denominator;
+            const Real bound = maxCurvature_ / p.h[ii];
+            w.kappa[ii] = std::clamp(kappa, -bound, bound);
+            w.fitted[ii] = 1;
+        }
+    }
+    w.smoothed = w.kappa;
+#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+    for (Index i = 0; i < ni; ++i) {
+        const std::size_t ii = std::size_t(i);
+        if (!w.reliable[ii] || w.fitted[ii]) continue;
+        Real sum = 0.0, sumW = 0.0;
+        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+            const std::size_t kk = std::size_t(k);
+            const std::size_t j = std::size_t(list.neighbours[kk]);
+            if (!w.fitted[j]) continue;
+            sum += p.W[kk] * w.kappa[j];
+            sumW += p.W[kk];
+        }
+        w.smoothed[ii] = sumW > 0 ? sum / sumW : 0.0;
+    }
+    std::swap(w.kappa, w.smoothed);
 }
 
 template <int Dim>
@@ -93,44 +158,48 @@ void Csf::accelerate(FluidSystem<Dim>& s, const PairData<Dim>& p, std::vector<Ve
         normal[ii] = w.unitNormal[ii];
     }
 
-    // 4. Curvature: the corrected divergence of n^ over the reliable-normal neighbours only.
-    w.keep.resize(p.pairs());
-#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
-    for (Index i = 0; i < ni; ++i) {
-        const std::size_t ii = std::size_t(i);
-        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
-            const std::size_t j = std::size_t(list.neighbours[std::size_t(k)]);
-            w.keep[std::size_t(k)] = (j == ii || (w.reliable[ii] && w.reliable[j])) ? 1 : 0;
+    if (surfaceFit_) {
+        fitCurvature(s, p);
+    } else {
+        // 4. Curvature: the corrected divergence of n^ over the reliable-normal neighbours only.
+        w.keep.resize(p.pairs());
+    #pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+        for (Index i = 0; i < ni; ++i) {
+            const std::size_t ii = std::size_t(i);
+            for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+                const std::size_t j = std::size_t(list.neighbours[std::size_t(k)]);
+                w.keep[std::size_t(k)] = (j == ii || (w.reliable[ii] && w.reliable[j])) ? 1 : 0;
+            }
         }
-    }
-    correction_->computeMasked(p, w.keep, w.restricted);
+        correction_->computeMasked(p, w.keep, w.restricted);
 
-    // 5. kappa, moved from the centroid of the restricted neighbourhood back to x_i.
-    w.kappa.assign(n, 0.0);
-#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
-    for (Index i = 0; i < ni; ++i) {
-        const std::size_t ii = std::size_t(i);
-        if (!w.reliable[ii]) continue;
-        Real div = 0.0, sumW = 0.0;
-        Vec<Dim> centroid = Vec<Dim>::Zero();
-        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
-            const std::size_t kk = std::size_t(k);
-            if (!w.keep[kk]) continue;
-            div += w.restricted.b[kk].dot(w.unitNormal[std::size_t(list.neighbours[kk])] - w.unitNormal[ii]);
-            const Real wv = p.W[kk] * p.V[kk];
-            centroid += wv * p.dx[kk];
-            sumW += wv;
+        // 5. kappa, moved from the centroid of the restricted neighbourhood back to x_i.
+        w.kappa.assign(n, 0.0);
+    #pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+        for (Index i = 0; i < ni; ++i) {
+            const std::size_t ii = std::size_t(i);
+            if (!w.reliable[ii]) continue;
+            Real div = 0.0, sumW = 0.0;
+            Vec<Dim> centroid = Vec<Dim>::Zero();
+            for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+                const std::size_t kk = std::size_t(k);
+                if (!w.keep[kk]) continue;
+                div += w.restricted.b[kk].dot(w.unitNormal[std::size_t(list.neighbours[kk])] - w.unitNormal[ii]);
+                const Real wv = p.W[kk] * p.V[kk];
+                centroid += wv * p.dx[kk];
+                sumW += wv;
+            }
+            Real kappa = -div;
+            if (centroidShift_ && sumW > 0) {
+                const Real shift = w.unitNormal[ii].dot(centroid) / sumW; // > 0: centroid inside
+                const Real denominator = 1.0 + kappa * shift / Real(std::max(Dim - 1, 1));
+                if (denominator > 0.5) kappa /= denominator; // a shift comparable to 1/kappa: leave it
+            }
+            // A resolved curvature is below 1/h; beyond it kappa is the noise of a particle-scale
+            // wrinkle or an unresolved corner or jet, whose force would only feed the wrinkle.
+            const Real bound = maxCurvature_ / p.h[ii];
+            w.kappa[ii] = std::clamp(kappa, -bound, bound);
         }
-        Real kappa = -div;
-        if (centroidShift_ && sumW > 0) {
-            const Real shift = w.unitNormal[ii].dot(centroid) / sumW; // > 0: centroid inside
-            const Real denominator = 1.0 + kappa * shift / Real(std::max(Dim - 1, 1));
-            if (denominator > 0.5) kappa /= denominator; // a shift comparable to 1/kappa: leave it
-        }
-        // A resolved curvature is below 1/h; beyond it kappa is the noise of a particle-scale
-        // wrinkle or an unresolved corner or jet, whose force would only feed the wrinkle.
-        const Real bound = maxCurvature_ / p.h[ii];
-        w.kappa[ii] = std::clamp(kappa, -bound, bound);
     }
 
     // 6. Smoothing: Shepard averages of kappa over the reliable-normal neighbours (the kept
@@ -170,16 +239,38 @@ void Csf::accelerate(FluidSystem<Dim>& s, const PairData<Dim>& p, std::vector<Ve
 
     // 7. The force sigma kappa n^ delta with the surface delta of the smoothed colour.
     const Real scale = sigma() / (1.0 - surfaceColour);
+    w.force.resize(n);
+    w.delta.resize(n);
 #pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
     for (Index i = 0; i < ni; ++i) {
         const std::size_t ii = std::size_t(i);
         const Real kappa = w.kappa[ii];
-        if (w.reliable[ii]) {
-            const Real delta = std::max(w.unitNormal[ii].dot(w.gradient[ii]), Real(0));
-            acceleration[ii] += (scale * kappa * delta / f.density[ii]) * w.unitNormal[ii];
-        }
+        const Real delta = w.reliable[ii] ? std::max(w.unitNormal[ii].dot(w.gradient[ii]), Real(0)) : Real(0);
+        w.delta[ii] = delta;
+        w.force[ii] = (scale * kappa * delta * f.mass[ii] / f.density[ii]) * w.unitNormal[ii]; // m a
         curvature[ii] = kappa;
-        fallback[ii] = w.reliable[ii] ? w.restricted.level[ii] : 0;
+        fallback[ii] = !w.reliable[ii] ? 0 : surfaceFit_ ? (w.fitted[ii] ? 0 : 1) : w.restricted.level[ii];
+    }
+
+    // 8. No net force. The surface integral of sigma kappa n over a closed surface vanishes; the
+    //    particle sum does not (curvature noise), and on the square droplet the residual drove
+    //    the drop at 0.04 m/s after 30 ms, a tenth of the capillary velocity, with a kinetic
+    //    energy that never decays. The residual goes back to the band in proportion to the
+    //    surface delta, where the force acts (zeroNetForce, default on).
+    Vec<Dim> net = Vec<Dim>::Zero();
+    Real deltaVolume = 0.0;
+    if (zeroNetForce_) {
+        for (std::size_t i = 0; i < n; ++i) {
+            net += w.force[i];
+            deltaVolume += w.delta[i] * f.mass[i] / f.density[i];
+        }
+    }
+    const Vec<Dim> perDelta = deltaVolume > 0 ? Vec<Dim>(net / deltaVolume) : Vec<Dim>::Zero();
+#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+    for (Index i = 0; i < ni; ++i) {
+        const std::size_t ii = std::size_t(i);
+        if (!w.reliable[ii]) continue;
+        acceleration[ii] += (w.force[ii] - w.delta[ii] * f.mass[ii] / f.density[ii] * perDelta) / f.mass[ii];
     }
 }
 

@@ -49,9 +49,21 @@
 // cancels it, so sum_i m_i a_i over half a drop is the 2 sigma of Young-Laplace (unit test
 // ForceOnHalfTheDiscIsTwoSigma; the droplet tutorial measures the Laplace pressure).
 //
-// Keywords: type csf; sigma (N/m, > 0); reliableNormal (0.05, > 0); freeSurface (0.9, in (0, 1));
-// maxCurvature (0.5: |kappa| h is clipped to it, > 0); curvatureSmoothing (0: passes of a Shepard
-// average of kappa over the reliable-normal neighbours, >= 0; see the .cpp for measurements).
+// `curvature surfaceFit` replaces steps 4 and 5 on the free-surface particles by the curvature
+// of a quadric fitted to the positions of the surface particles around each (in the frame of its
+// normal from step 2), moved half a spacing outwards to the surface; the band below takes the
+// mean of its surface neighbours' (SurfaceFitCurvature.hpp says why: the divergence of colour
+// normals reads a particle pushed out of the surface as a dent, and its force drives it further
+// out; the square droplet blew up within 2-7 ms with it, and relaxes to a circle with the fit).
+//
+// After step 5 the net force is removed (zeroNetForce): sum_i m_i a_i over a closed surface is
+// zero in the continuum but not on the particles, and the residual drives the whole drop.
+//
+// Keywords: type csf; sigma (N/m, > 0); curvature (divergence | surfaceFit; default divergence,
+// the paper's method); reliableNormal (0.05, > 0); freeSurface (0.9, in (0, 1)); maxCurvature
+// (0.5: |kappa| h is clipped to it, > 0); curvatureSmoothing (0: passes of a Shepard average of
+// kappa over the reliable-normal neighbours, >= 0; see the .cpp for measurements); zeroNetForce
+// (yes).
 #include "sph/corrections/Correction.hpp"
 #include "sph/physics/SurfaceTension.hpp"
 
@@ -71,10 +83,13 @@ public:
 
 private:
     template <int Dim>
+    void fitCurvature(FluidSystem<Dim>& s, const PairData<Dim>& p);
+
+    template <int Dim>
     struct Work {
-        std::vector<Real> colour, kappa, smoothed;
-        std::vector<Vec<Dim>> gradient, unitNormal;
-        std::vector<std::uint8_t> reliable;
+        std::vector<Real> colour, kappa, smoothed, delta;
+        std::vector<Vec<Dim>> gradient, unitNormal, force;
+        std::vector<std::uint8_t> reliable, fitted;
         PairMask keep;
         Weights<Dim> full, restricted;
     };
@@ -85,6 +100,8 @@ private:
     bool centroidShift_;
     Real maxCurvature_;
     int smoothing_;
+    bool zeroNetForce_;
+    bool surfaceFit_;
     std::tuple<Work<1>, Work<2>, Work<3>> work_;
 };
 
