@@ -17,6 +17,10 @@
 #include <optional>
 #include <sstream>
 
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
 namespace sph {
 
 int caseDimensionOf(Case& c)
@@ -93,6 +97,29 @@ std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphS
         return ss.str();
     }
     return "particle left the domain (system/sphSolution guards/domain): " + describe(f, i);
+}
+
+// to = from, for the last good state the guards restore. Every step, so the copy is parallel over
+// particles (done serially it was a quarter of the serial work of a dam-break step); the layout
+// (field names, sizes) is copied only when it changes: the first step, a new field.
+template <int Dim>
+void snapshot(const ParticleSet<Dim>& from, ParticleSet<Dim>& to)
+{
+    if (!to.sameLayout(from)) {
+        to = from;
+        return;
+    }
+    const Index n = Index(from.size());
+#pragma omp parallel if (n >= 1024)
+    {
+        Index begin = 0, end = n;
+#if defined(_OPENMP)
+        const Index threads = omp_get_num_threads(), t = omp_get_thread_num();
+        begin = n * t / threads;
+        end = n * (t + 1) / threads;
+#endif
+        to.copyRange(from, std::size_t(begin), std::size_t(end));
+    }
 }
 
 template <int Dim>
@@ -196,7 +223,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
                << " (system/sphSolution guards); state written to " << time.timeName(s.time) << "/";
             throw Error(ss.str());
         }
-        lastGood.fluid = s.fluid;
+        snapshot(s.fluid, lastGood.fluid);
         lastGood.time = s.time;
         solver.step(rep.dt);
         if (landed) s.time = target; // output times come from the write index, not the sum of steps

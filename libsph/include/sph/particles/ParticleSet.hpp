@@ -5,6 +5,8 @@
 #include "sph/core/Error.hpp"
 #include "sph/core/Types.hpp"
 
+#include <algorithm>
+#include <cstddef>
 #include <map>
 #include <string>
 #include <utility>
@@ -100,7 +102,61 @@ public:
         for (auto& kv : integers_) permuteField(kv.second, order);
     }
 
+    // The same name, size and fields (names and sizes) as `other`: copyRange can copy from it.
+    bool sameLayout(const ParticleSet& other) const
+    {
+        return name_ == other.name_ && position.size() == other.position.size()
+               && velocity.size() == other.velocity.size() && mass.size() == other.mass.size()
+               && density.size() == other.density.size() && pressure.size() == other.pressure.size()
+               && volume.size() == other.volume.size() && h.size() == other.h.size()
+               && id.size() == other.id.size() && sameFields(scalars_, other.scalars_)
+               && sameFields(vectors_, other.vectors_) && sameFields(integers_, other.integers_);
+    }
+
+    // Copies the values of particles [begin, end) of `other`, whose layout this set has
+    // (sameLayout), so that a caller can copy a whole set in slices, one per thread.
+    void copyRange(const ParticleSet& other, std::size_t begin, std::size_t end)
+    {
+        copySlice(other.position, position, begin, end);
+        copySlice(other.velocity, velocity, begin, end);
+        copySlice(other.mass, mass, begin, end);
+        copySlice(other.density, density, begin, end);
+        copySlice(other.pressure, pressure, begin, end);
+        copySlice(other.volume, volume, begin, end);
+        copySlice(other.h, h, begin, end);
+        copySlice(other.id, id, begin, end);
+        copyFieldSlices(other.scalars_, scalars_, begin, end);
+        copyFieldSlices(other.vectors_, vectors_, begin, end);
+        copyFieldSlices(other.integers_, integers_, begin, end);
+    }
+
 private:
+    template <class T>
+    static bool sameFields(const std::map<std::string, std::vector<T>>& a,
+                           const std::map<std::string, std::vector<T>>& b)
+    {
+        if (a.size() != b.size()) return false;
+        for (auto i = a.begin(), j = b.begin(); i != a.end(); ++i, ++j) {
+            if (i->first != j->first || i->second.size() != j->second.size()) return false;
+        }
+        return true;
+    }
+    // Fields may be shorter than the set (an empty built-in): copy what they hold of the slice.
+    template <class T>
+    static void copySlice(const std::vector<T>& from, std::vector<T>& to, std::size_t begin, std::size_t end)
+    {
+        end = std::min(end, from.size());
+        if (begin >= end) return;
+        std::copy(from.begin() + std::ptrdiff_t(begin), from.begin() + std::ptrdiff_t(end),
+                  to.begin() + std::ptrdiff_t(begin));
+    }
+    template <class T>
+    static void copyFieldSlices(const std::map<std::string, std::vector<T>>& from,
+                                std::map<std::string, std::vector<T>>& to, std::size_t begin, std::size_t end)
+    {
+        auto j = to.begin();
+        for (auto i = from.begin(); i != from.end(); ++i, ++j) copySlice(i->second, j->second, begin, end);
+    }
     template <class T>
     std::vector<T>& sized(std::vector<T>& f, const T& fill)
     {
