@@ -180,6 +180,39 @@ TEST(SurgeFront, IsolatedSplashParticleIsIgnoredUnlessSwitchedOff)
     expectClose(pair.rows.at(0).at(1), 1.265);
 }
 
+// The largest x of the particles with another particle closer than d (brute force).
+Real attachedFront(const FluidSystem<2>& s, Real d)
+{
+    const auto& x = s.fluid.position;
+    Real front = -1e300;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        bool near = false;
+        for (std::size_t j = 0; j < x.size(); ++j) near = near || (j != i && (x[j] - x[i]).norm() < d);
+        if (near) front = std::max(front, x[i][0]);
+    }
+    return front;
+}
+
+TEST(SurgeFront, SprayAheadOfALargeBlockIsSkippedAsByABruteForceSearch)
+{
+    // Enough particles for the parallel scans, and more spray than the first batches of
+    // candidates hold: 40 lone particles (two of them at the same x), then a pair.
+    auto s = block(40, 40, 0.05);
+    for (int k = 0; k < 40; ++k) addParticle(s, 3.0 + 0.2 * (k % 20), 0.3 + 0.5 * (k / 20));
+    addParticle(s, 7.0, 5.0);
+    addParticle(s, 7.0, 6.0);
+    const auto lone = runOnce("front { type surgeFront; L 0.5; }", s, "front");
+    expectClose(lone.rows.at(0).at(1), attachedFront(s, 0.1) + 0.025);
+    expectClose(lone.rows.at(0).at(1), 2.0);
+    addParticle(s, 2.5, 0.3);
+    addParticle(s, 2.54, 0.3);
+    const auto pair = runOnce("front { type surgeFront; L 0.5; }", s, "front");
+    expectClose(pair.rows.at(0).at(1), attachedFront(s, 0.1) + 0.025);
+    expectClose(pair.rows.at(0).at(1), 2.565);
+    const auto off = runOnce("front { type surgeFront; L 0.5; splashDistance 0; }", s, "front");
+    expectClose(off.rows.at(0).at(1), 7.025);
+}
+
 TEST(SurgeFront, NoFluidGivesNaN)
 {
     FluidSystem<2> s;

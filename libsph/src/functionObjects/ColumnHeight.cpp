@@ -44,8 +44,11 @@ void ColumnHeight::writeRow(const FluidSystem<Dim>& s)
         const Real offset = SurgeFront::lengthOrSpacings(frontOffset_, 0.5, s.dx, name(), "frontOffset");
         const Real splash = SurgeFront::lengthOrSpacings(splashDistance_, 2.0, s.dx, name(), "splashDistance");
         const auto& x = s.fluid.position;
+        const Index n = Index(x.size());
         std::vector<char> inBand(x.size());
-        for (std::size_t i = 0; i < x.size(); ++i) inBand[i] = x[i][0] < wallPosition_ + band;
+        // Every step, so in parallel like the search in outermost.
+#pragma omp parallel for schedule(static) if (n >= 1024)
+        for (Index i = 0; i < n; ++i) inBand[std::size_t(i)] = x[std::size_t(i)][0] < wallPosition_ + band;
         const Real top = SurgeFront::outermost<Dim>(x, Dim - 1, inBand, splash);
         const Real height = top - floorPosition_ + offset;
         const Real g = s.gravity.norm();

@@ -1,12 +1,11 @@
 // `surgeFront`: dam-break surge front x_f/L against t sqrt(2g/L) (Martin & Moyce 1952).
 #include "SurgeFront.hpp"
 
-#include "sph/particles/NeighbourList.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 namespace sph {
 
@@ -40,34 +39,92 @@ SurgeFront::SurgeFront(const std::string& name, const Dictionary& dict,
                   std::vector<std::string>{"xFront", "T", "Z"}, context.restart);
 }
 
+namespace {
+
+constexpr Index parallelThreshold = 1024;
+
+// A candidate: its coordinate, ties broken by index, so that the candidates have one order
+// (outermost first) whatever the thread count.
+struct Candidate {
+    Real x;
+    std::int32_t i;
+};
+bool outer(const Candidate& a, const Candidate& b) { return a.x > b.x || (a.x == b.x && a.i > b.i); }
+
+// The `count` outermost candidates (outermost first) that come after `after` (if given), by a
+// parallel scan: each thread keeps its own `count` outermost, and the lists are merged.
+template <int Dim>
+std::vector<Candidate> outermostAfter(const std::vector<Vec<Dim>>& x, int axis, const std::vector<char>& candidate,
+                                      const Candidate* after, std::size_t count)
+{
+    const Index n = Index(x.size());
+    std::vector<Candidate> out;
+#pragma omp parallel if (n >= parallelThreshold)
+    {
+        std::vector<Candidate> mine;
+#pragma omp for schedule(static) nowait
+        for (Index k = 0; k < n; ++k) {
+            const std::size_t i = std::size_t(k);
+            if (!candidate.empty() && !candidate[i]) continue;
+            const Candidate c{x[i][axis], std::int32_t(i)};
+            if (!std::isfinite(c.x) || (after && !outer(*after, c))) continue;
+            if (mine.size() == count && !outer(c, mine.back())) continue;
+            mine.insert(std::upper_bound(mine.begin(), mine.end(), c, outer), c);
+            if (mine.size() > count) mine.pop_back();
+        }
+#pragma omp critical(sphSurgeFrontMerge)
+        out.insert(out.end(), mine.begin(), mine.end());
+    }
+    std::sort(out.begin(), out.end(), outer);
+    if (out.size() > count) out.resize(count);
+    return out;
+}
+
+// attached[b] != 0 if another point of x lies closer than sqrt(d2) to candidate b.
+template <int Dim>
+std::vector<char> attached(const std::vector<Vec<Dim>>& x, const std::vector<Candidate>& batch, Real d2)
+{
+    const Index n = Index(x.size());
+    std::vector<char> out(batch.size(), 0);
+#pragma omp parallel if (n >= parallelThreshold)
+    {
+        std::vector<char> mine(batch.size(), 0);
+#pragma omp for schedule(static) nowait
+        for (Index k = 0; k < n; ++k) {
+            for (std::size_t b = 0; b < batch.size(); ++b) {
+                const std::int32_t i = batch[b].i;
+                mine[b] |= k != i && (x[std::size_t(k)] - x[std::size_t(i)]).squaredNorm() < d2;
+            }
+        }
+#pragma omp critical(sphSurgeFrontMerge)
+        for (std::size_t b = 0; b < batch.size(); ++b) out[b] |= mine[b];
+    }
+    return out;
+}
+
+} // namespace
+
 template <int Dim>
 Real SurgeFront::outermost(const std::vector<Vec<Dim>>& x, int axis,
                            const std::vector<char>& candidate, Real splashDistance)
 {
-    std::vector<std::int32_t> heap;
-    heap.reserve(x.size());
-    for (std::size_t i = 0; i < x.size(); ++i) {
-        if (candidate.empty() || candidate[i]) heap.push_back(std::int32_t(i));
-    }
-    const auto lower = [&](std::int32_t a, std::int32_t b) { return x[a][axis] < x[b][axis]; };
-    std::make_heap(heap.begin(), heap.end(), lower);
-
     // Candidates from the outermost inwards; an isolated one (no other particle within
-    // splashDistance) is a splash. A scan per candidate: only the few outermost are tested, so
-    // this is cheaper than a neighbour grid of all particles every step.
+    // splashDistance) is a splash. They are found and tested in batches of 1, 2, 4, ... by
+    // parallel scans of x: the first candidate usually counts, so a step costs two scans (this
+    // runs every step; a heap or a neighbour grid of all particles would be serial work).
     const Real d2 = splashDistance * splashDistance;
-    while (!heap.empty()) {
-        std::pop_heap(heap.begin(), heap.end(), lower);
-        const std::int32_t i = heap.back();
-        heap.pop_back();
-        if (splashDistance > 0.0) {
-            bool near = false;
-            for (std::size_t j = 0; j < x.size() && !near; ++j) {
-                near = std::int32_t(j) != i && (x[j] - x[i]).squaredNorm() < d2;
-            }
-            if (!near) continue; // an isolated splash particle
+    std::vector<Candidate> batch;
+    for (std::size_t count = 1;; count *= 2) {
+        const Candidate* after = batch.empty() ? nullptr : &batch.back();
+        std::vector<Candidate> next = outermostAfter<Dim>(x, axis, candidate, after, count);
+        if (next.empty()) break;
+        if (!(splashDistance > 0.0)) return next.front().x;
+        const std::vector<char> near = attached<Dim>(x, next, d2);
+        for (std::size_t b = 0; b < next.size(); ++b) {
+            if (near[b]) return next[b].x;
         }
-        return x[i][axis];
+        if (next.size() < count) break;
+        batch.swap(next);
     }
     return std::numeric_limits<Real>::quiet_NaN();
 }

@@ -13,8 +13,8 @@
 //   if another fluid particle lies closer than this. A lone particle ahead of the jet is spray,
 //   and the experiment's front is the edge of the continuous water body; one particle of spray
 //   would otherwise make the measured front jump ahead. Anything attached to the jet, even a one-particle film (neighbours at
-//   about dx), still counts. The candidates are visited from the largest x down, so the cost is one
-//   heap and one cell grid of the fluid per write.
+//   about dx), still counts. The candidates are visited from the largest x down in batches of 1,
+//   2, 4, ..., each found and tested by a parallel scan of the fluid: usually two scans per write.
 // If no fluid particle qualifies, xFront and Z are NaN.
 //
 // Keywords: type surgeFront; L (required, > 0); wallPosition (default 0); frontOffset
