@@ -6,14 +6,11 @@
 // of pairs (one virtual call per thread, never per pair). Reads no keywords.
 #include "sph/corrections/PairData.hpp"
 
+#include "core/ThreadBlocks.hpp"
 #include "sph/core/Error.hpp"
 
 #include <algorithm>
 #include <string>
-
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace sph {
 
@@ -38,35 +35,16 @@ Index findSelf(const NeighbourList& list, std::size_t i)
 
 } // namespace
 
-namespace {
-// body(first, count) on one contiguous block of [0, n) per OpenMP thread.
-template <class Body>
-void inThreadBlocks(std::size_t n, const Body& body)
-{
-#pragma omp parallel if (Index(n) >= parallelThreshold)
-    {
-        std::size_t first = 0, count = n;
-#ifdef _OPENMP
-        const std::size_t threads = std::size_t(omp_get_num_threads());
-        const std::size_t t = std::size_t(omp_get_thread_num());
-        first = n * t / threads;
-        count = n * (t + 1) / threads - first;
-#endif
-        body(first, count);
-    }
-}
-} // namespace
-
 void evaluateKernel(const Kernel& kernel, std::size_t n, const Real* r, const Real* h, Real* W, Real* dWdr)
 {
-    inThreadBlocks(n, [&](std::size_t first, std::size_t count) {
+    inThreadBlocks(n, parallelThreshold, [&](std::size_t first, std::size_t count) {
         kernel.evaluate(count, r + first, h + first, W ? W + first : nullptr, dWdr ? dWdr + first : nullptr);
     });
 }
 
 void evaluateKernel(const Kernel& kernel, std::size_t n, const Real* r, Real h, Real* W, Real* dWdr)
 {
-    inThreadBlocks(n, [&](std::size_t first, std::size_t count) {
+    inThreadBlocks(n, parallelThreshold, [&](std::size_t first, std::size_t count) {
         kernel.evaluateUniform(count, r + first, h, W ? W + first : nullptr, dWdr ? dWdr + first : nullptr);
     });
 }

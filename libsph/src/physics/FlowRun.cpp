@@ -2,6 +2,7 @@
 // functions { }), constant/g `value (0 -9.81);`, system/particleDict `dx`.
 #include "sph/physics/FlowRun.hpp"
 
+#include "core/ThreadBlocks.hpp"
 #include "sph/case/TimeControl.hpp"
 #include "sph/case/TimeName.hpp"
 #include "sph/core/Error.hpp"
@@ -16,10 +17,6 @@
 #include <iostream>
 #include <optional>
 #include <sstream>
-
-#if defined(_OPENMP)
-#include <omp.h>
-#endif
 
 namespace sph {
 
@@ -109,17 +106,9 @@ void snapshot(const ParticleSet<Dim>& from, ParticleSet<Dim>& to)
         to = from;
         return;
     }
-    const Index n = Index(from.size());
-#pragma omp parallel if (n >= 1024)
-    {
-        Index begin = 0, end = n;
-#if defined(_OPENMP)
-        const Index threads = omp_get_num_threads(), t = omp_get_thread_num();
-        begin = n * t / threads;
-        end = n * (t + 1) / threads;
-#endif
-        to.copyRange(from, std::size_t(begin), std::size_t(end));
-    }
+    inThreadBlocks(from.size(), 1024, [&](std::size_t first, std::size_t count) {
+        to.copyRange(from, first, first + count);
+    });
 }
 
 template <int Dim>

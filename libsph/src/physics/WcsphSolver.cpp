@@ -6,6 +6,7 @@
 // guards { minDeltaT density (min max) domain { min (...); max (...); } }.
 #include "sph/physics/WcsphSolver.hpp"
 
+#include "core/ThreadBlocks.hpp"
 #include "sph/core/Error.hpp"
 #include "sph/physics/SurfaceForce.hpp"
 
@@ -154,7 +155,17 @@ void WcsphSolver<Dim>::initialise(bool ratesFromState)
     s_.fluid.vector("acceleration");
     // A restart reads the rates of the step that wrote the state; a new run computes them.
     if (!ratesFromState) evaluateRates();
-    else eos_->pressures(s_.fluid.size(), s_.fluid.density.data(), s_.fluid.pressure.data());
+    else fluidPressures();
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::fluidPressures()
+{
+    // Twice a step: one batched call of the equation of state per thread.
+    auto& f = s_.fluid;
+    inThreadBlocks(f.size(), parallelThreshold, [&](std::size_t first, std::size_t count) {
+        eos_->pressures(count, f.density.data() + first, f.pressure.data() + first);
+    });
 }
 
 template <int Dim>
@@ -206,9 +217,13 @@ void WcsphSolver<Dim>::step(Real dt)
     prepare();
     momentum();
     auto& a = f.vector("acceleration");
+    // The continuity pass reads the new velocity from v_ (the walls' part stays).
 #pragma omp parallel for schedule(static) if (nf >= parallelThreshold)
-    for (Index i = 0; i < nf; ++i) f.velocity[std::size_t(i)] += dt * a[std::size_t(i)];
-    std::copy(f.velocity.begin(), f.velocity.end(), v_.begin());
+    for (Index i = 0; i < nf; ++i) {
+        const std::size_t k = std::size_t(i);
+        f.velocity[k] += dt * a[k];
+        v_[k] = f.velocity[k];
+    }
     continuity();
 #pragma omp parallel for schedule(static) if (nf >= parallelThreshold)
     for (Index i = 0; i < nf; ++i) {
@@ -216,7 +231,7 @@ void WcsphSolver<Dim>::step(Real dt)
         f.density[k] += half * drho[k];
         f.position[k] += half * f.velocity[k];
     }
-    eos_->pressures(f.size(), f.density.data(), f.pressure.data());
+    fluidPressures();
     s_.time += dt;
     s_.dt = dt;
     ++s_.step;
@@ -228,7 +243,7 @@ void WcsphSolver<Dim>::evaluateRates()
     prepare();
     momentum();
     continuity();
-    eos_->pressures(s_.fluid.size(), s_.fluid.density.data(), s_.fluid.pressure.data());
+    fluidPressures();
 }
 
 template <int Dim>
@@ -238,18 +253,26 @@ void WcsphSolver<Dim>::prepare()
     auto& w = s_.wall;
     const std::size_t nf = f.size(), nw = w.size(), n = nf + nw;
 
-    if (needsRebuild()) rebuildNeighbours();
-    else std::copy(f.position.begin(), f.position.end(), x_.begin());
+    const bool searched = needsRebuild();
+    if (searched) rebuildNeighbours();
 
-    eos_->pressures(nf, f.density.data(), f.pressure.data());
+    fluidPressures();
     rho_.resize(n);
     p_.resize(n);
     m_.resize(n);
     v_.resize(n);
-    std::copy(f.density.begin(), f.density.end(), rho_.begin());
-    std::copy(f.pressure.begin(), f.pressure.end(), p_.begin());
-    std::copy(f.mass.begin(), f.mass.end(), m_.begin());
-    std::copy(f.velocity.begin(), f.velocity.end(), v_.begin());
+    // The fluid's part of the source arrays, in one parallel pass (wallPressure fills the rest;
+    // a search has copied the positions).
+    const Index nfi = Index(nf);
+#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
+    for (Index i = 0; i < nfi; ++i) {
+        const std::size_t k = std::size_t(i);
+        if (!searched) x_[k] = f.position[k];
+        rho_[k] = f.density[k];
+        p_[k] = f.pressure[k];
+        m_[k] = f.mass[k];
+        v_[k] = f.velocity[k];
+    }
     if (nw > 0) wallPressure();
 
     corrected_ = correction_->usesMatrices()
@@ -436,10 +459,12 @@ void WcsphSolver<Dim>::buildPairs()
     auto& offsets = fluidList_.offsets;
     offsets.resize(nf + 1);
     offsets[0] = 0;
+    pairs_.x.resize(nf);
 #pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
         const std::size_t ii = std::size_t(i);
         const Vec<Dim> xi = x_[ii];
+        pairs_.x[ii] = xi; // the targets' positions, for the correction
         Index count = 0;
         for (Index k = verletFluid_.offsets[ii]; k < verletFluid_.offsets[ii + 1]; ++k) {
             count += (x_[std::size_t(verletFluid_.neighbours[std::size_t(k)])] - xi).squaredNorm() < radius2;
@@ -450,7 +475,6 @@ void WcsphSolver<Dim>::buildPairs()
     const std::size_t np = std::size_t(offsets[nf]);
     fluidList_.neighbours.resize(np);
     pairs_.list = &fluidList_;
-    pairs_.x.assign(f.position.begin(), f.position.end());
     pairs_.h.resize(nf, h_);
     pairs_.self.resize(nf);
     pairs_.dx.resize(np);

@@ -140,6 +140,7 @@ private:
     Vec<Dim> gradientWeight(std::size_t k) const;
     int gradientMode(bool correctedTerm) const;
     void wallPressure();
+    void fluidPressures(); // the fluid's pressures from its densities
     bool needsRebuild() const;
     void rebuildNeighbours();
     void buildPairs();
