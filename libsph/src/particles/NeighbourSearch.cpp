@@ -2,6 +2,7 @@
 // CSR construction parallel over targets. See sph/particles/NeighbourList.hpp.
 #include "sph/particles/NeighbourList.hpp"
 
+#include "core/ThreadBlocks.hpp"
 #include "sph/core/Error.hpp"
 
 #include <algorithm>
@@ -14,8 +15,9 @@ namespace sph {
 
 namespace {
 
-// Below a few thousand items waking the thread team costs more than the loop.
-constexpr Index parallelThreshold = 4096;
+// The library's threshold: at every Verlet rebuild of the dam break even the 2736 wall targets
+// (a serial search below 4096) cost more than waking the thread team.
+constexpr Index parallelThreshold = 1024;
 // Targets per dynamic chunk: enough to amortise the scheduling, few enough to balance clusters.
 constexpr int chunk = 256;
 
@@ -69,16 +71,34 @@ void CellGrid<Dim>::build(const std::vector<Vec<Dim>>& positions, Real cellSize)
                     + " points exceed the 32-bit neighbour index");
     const Index np = Index(positions.size());
 
-    Vec<Dim> lo = Vec<Dim>::Zero();
-    Vec<Dim> hi = Vec<Dim>::Zero();
-    for (Index i = 0; i < np; ++i) {
-        const Vec<Dim>& x = positions[i];
-        if (!x.allFinite())
-            throw Error("CellGrid: particle " + std::to_string(i) + " has a non-finite position");
-        if (i == 0) lo = hi = x;
-        lo = lo.cwiseMin(x);
-        hi = hi.cwiseMax(x);
-    }
+    // The bounding box and the first non-finite position, one block per thread (min and max are
+    // exact, so the box does not depend on the thread count).
+    const Real inf = std::numeric_limits<Real>::infinity();
+    Vec<Dim> lo = Vec<Dim>::Constant(inf);
+    Vec<Dim> hi = Vec<Dim>::Constant(-inf);
+    Index firstBad = np;
+    inThreadBlocks(positions.size(), parallelThreshold, [&](std::size_t first, std::size_t count) {
+        Vec<Dim> l = Vec<Dim>::Constant(inf), h = Vec<Dim>::Constant(-inf);
+        Index bad = np;
+        for (std::size_t i = first; i < first + count; ++i) {
+            const Vec<Dim>& x = positions[i];
+            if (!x.allFinite()) {
+                bad = Index(i);
+                break;
+            }
+            l = l.cwiseMin(x);
+            h = h.cwiseMax(x);
+        }
+#pragma omp critical(sphCellGridBox)
+        {
+            lo = lo.cwiseMin(l);
+            hi = hi.cwiseMax(h);
+            firstBad = std::min(firstBad, bad);
+        }
+    });
+    if (firstBad < np)
+        throw Error("CellGrid: particle " + std::to_string(firstBad) + " has a non-finite position");
+    if (np == 0) lo = hi = Vec<Dim>::Zero();
     const Vec<Dim> extent = hi - lo;
     if (!extent.allFinite()) throw Error("CellGrid: the particles span more than a double's range");
 
@@ -138,8 +158,10 @@ void findNeighbours(const CellGrid<Dim>& grid, const std::vector<Vec<Dim>>& sour
 
     const Index nt = Index(targetPositions.size());
     out.offsets.assign(std::size_t(nt) + 1, 0);
-    out.neighbours.clear();
-    if (nt == 0 || grid.empty()) return;
+    if (nt == 0 || grid.empty()) {
+        out.neighbours.clear();
+        return;
+    }
 
     const Real r2 = radius * radius;
     const Vec<Dim>* src = sourcePositions.data();
@@ -156,6 +178,8 @@ void findNeighbours(const CellGrid<Dim>& grid, const std::vector<Vec<Dim>>& sour
         offsets[i + 1] = count;
     }
     std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
+    // Resized, not cleared first: only a longer list zero-fills (serially) its new entries, and
+    // pass 2 writes every entry.
     out.neighbours.resize(std::size_t(offsets[nt]));
     std::int32_t* nbr = out.neighbours.data();
 

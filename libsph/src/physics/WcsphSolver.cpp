@@ -326,25 +326,38 @@ void WcsphSolver<Dim>::rebuildNeighbours()
         searchesSinceSort_ = 0;
     }
     x_.resize(nf + nw);
-    std::copy(f.position.begin(), f.position.end(), x_.begin());
-    std::copy(w.position.begin(), w.position.end(), x_.begin() + Index(nf));
+    xSearched_.resize(nf);
+    const Index n = Index(nf + nw);
+#pragma omp parallel for schedule(static) if (n >= parallelThreshold)
+    for (Index i = 0; i < n; ++i) {
+        const std::size_t k = std::size_t(i);
+        if (k < nf) x_[k] = xSearched_[k] = f.position[k];
+        else x_[k] = w.position[k - nf];
+    }
     grid_.build(x_, reach);
     findNeighbours(grid_, x_, f.position, reach, verletFluid_);
     if (nw > 0) {
-        findNeighbours(grid_, x_, w.position, reach, wallList_);
-        // Keep the fluid sources (ascending indices: fluid come first in each row).
-        Index out = 0;
-        for (std::size_t i = 0; i < nw; ++i) {
-            const Index first = wallList_.offsets[i], last = wallList_.offsets[i + 1];
-            wallList_.offsets[i] = out;
-            for (Index k = first; k < last && std::size_t(wallList_.neighbours[std::size_t(k)]) < nf; ++k) {
-                wallList_.neighbours[std::size_t(out++)] = wallList_.neighbours[std::size_t(k)];
-            }
+        findNeighbours(grid_, x_, w.position, reach, wallCandidates_);
+        // Keep the fluid sources: they come first in each (ascending) row. Count, sum, copy.
+        auto& offsets = wallList_.offsets;
+        offsets.resize(nw + 1);
+        offsets[0] = 0;
+        const Index nwi = Index(nw);
+        auto fluidSources = [&](std::size_t i) {
+            const std::int32_t* first = wallCandidates_.begin(i);
+            return Index(std::lower_bound(first, wallCandidates_.end(i), std::int32_t(nf)) - first);
+        };
+#pragma omp parallel for schedule(static) if (nwi >= parallelThreshold)
+        for (Index i = 0; i < nwi; ++i) offsets[std::size_t(i) + 1] = fluidSources(std::size_t(i));
+        for (std::size_t i = 0; i < nw; ++i) offsets[i + 1] += offsets[i];
+        wallList_.neighbours.resize(std::size_t(offsets[nw]));
+#pragma omp parallel for schedule(static) if (nwi >= parallelThreshold)
+        for (Index i = 0; i < nwi; ++i) {
+            const std::size_t k = std::size_t(i);
+            std::copy(wallCandidates_.begin(k), wallCandidates_.begin(k) + (offsets[k + 1] - offsets[k]),
+                      wallList_.neighbours.begin() + offsets[k]);
         }
-        wallList_.offsets[nw] = out;
-        wallList_.neighbours.resize(std::size_t(out));
     }
-    xSearched_ = f.position;
     rebuild_ = false;
     ++rebuilds_;
 }

@@ -164,6 +164,7 @@ private:
     // kernel radius in fluidList_ (exactly the pairs a fresh search would find).
     CellGrid<Dim> grid_;
     NeighbourList verletFluid_, wallList_, fluidList_;
+    NeighbourList wallCandidates_; // wall targets' search, fluid and wall sources
     std::vector<Vec<Dim>> xSearched_; // fluid positions at the last search
     Real skin_ = 0.0;
     bool rebuild_ = true;
