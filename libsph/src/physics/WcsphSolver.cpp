@@ -161,7 +161,7 @@ void WcsphSolver<Dim>::initialise(bool ratesFromState)
 template <int Dim>
 void WcsphSolver<Dim>::fluidPressures()
 {
-    // Twice a step: one batched call of the equation of state per thread.
+    // One batched call of the equation of state per thread.
     auto& f = s_.fluid;
     inThreadBlocks(f.size(), parallelThreshold, [&](std::size_t first, std::size_t count) {
         eos_->pressures(count, f.density.data() + first, f.pressure.data() + first);
@@ -225,13 +225,14 @@ void WcsphSolver<Dim>::step(Real dt)
         v_[k] = f.velocity[k];
     }
     continuity();
-#pragma omp parallel for schedule(static) if (nf >= parallelThreshold)
-    for (Index i = 0; i < nf; ++i) {
-        const std::size_t k = std::size_t(i);
-        f.density[k] += half * drho[k];
-        f.position[k] += half * f.velocity[k];
-    }
-    fluidPressures();
+    // The second half-drift and the end pressures in one parallel region.
+    inThreadBlocks(f.size(), parallelThreshold, [&](std::size_t first, std::size_t count) {
+        for (std::size_t k = first; k < first + count; ++k) {
+            f.density[k] += half * drho[k];
+            f.position[k] += half * f.velocity[k];
+        }
+        eos_->pressures(count, f.density.data() + first, f.pressure.data() + first);
+    });
     s_.time += dt;
     s_.dt = dt;
     ++s_.step;
@@ -256,23 +257,22 @@ void WcsphSolver<Dim>::prepare()
     const bool searched = needsRebuild();
     if (searched) rebuildNeighbours();
 
-    fluidPressures();
     rho_.resize(n);
     p_.resize(n);
     m_.resize(n);
     v_.resize(n);
-    // The fluid's part of the source arrays, in one parallel pass (wallPressure fills the rest;
-    // a search has copied the positions).
-    const Index nfi = Index(nf);
-#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
-    for (Index i = 0; i < nfi; ++i) {
-        const std::size_t k = std::size_t(i);
-        if (!searched) x_[k] = f.position[k];
-        rho_[k] = f.density[k];
-        p_[k] = f.pressure[k];
-        m_[k] = f.mass[k];
-        v_[k] = f.velocity[k];
-    }
+    // The pressures and the fluid's part of the source arrays, in one parallel region
+    // (wallPressure fills the rest; a search has copied the positions).
+    inThreadBlocks(nf, parallelThreshold, [&](std::size_t first, std::size_t count) {
+        eos_->pressures(count, f.density.data() + first, f.pressure.data() + first);
+        for (std::size_t k = first; k < first + count; ++k) {
+            if (!searched) x_[k] = f.position[k];
+            rho_[k] = f.density[k];
+            p_[k] = f.pressure[k];
+            m_[k] = f.mass[k];
+            v_[k] = f.velocity[k];
+        }
+    });
     if (nw > 0) wallPressure();
 
     corrected_ = correction_->usesMatrices()
