@@ -2,6 +2,7 @@
 // functions { }), constant/g `value (0 -9.81);`, system/particleDict `dx`.
 #include "sph/physics/FlowRun.hpp"
 
+#include "core/ThreadBlocks.hpp"
 #include "sph/case/TimeControl.hpp"
 #include "sph/case/TimeName.hpp"
 #include "sph/core/Error.hpp"
@@ -93,6 +94,21 @@ std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphS
         return ss.str();
     }
     return "particle left the domain (system/sphSolution guards/domain): " + describe(f, i);
+}
+
+// to = from, for the last good state the guards restore. Every step, so the copy is parallel over
+// particles (done serially it was a quarter of the serial work of a dam-break step); the layout
+// (field names, sizes) is copied only when it changes: the first step, a new field.
+template <int Dim>
+void snapshot(const ParticleSet<Dim>& from, ParticleSet<Dim>& to)
+{
+    if (!to.sameLayout(from)) {
+        to = from;
+        return;
+    }
+    inThreadBlocks(from.size(), 1024, [&](std::size_t first, std::size_t count) {
+        to.copyRange(from, first, first + count);
+    });
 }
 
 template <int Dim>
@@ -196,7 +212,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
                << " (system/sphSolution guards); state written to " << time.timeName(s.time) << "/";
             throw Error(ss.str());
         }
-        lastGood.fluid = s.fluid;
+        snapshot(s.fluid, lastGood.fluid);
         lastGood.time = s.time;
         solver.step(rep.dt);
         if (landed) s.time = target; // output times come from the write index, not the sum of steps

@@ -6,6 +6,7 @@
 // guards { minDeltaT density (min max) domain { min (...); max (...); } }.
 #include "sph/physics/WcsphSolver.hpp"
 
+#include "core/ThreadBlocks.hpp"
 #include "sph/core/Error.hpp"
 #include "sph/physics/SurfaceForce.hpp"
 
@@ -154,7 +155,17 @@ void WcsphSolver<Dim>::initialise(bool ratesFromState)
     s_.fluid.vector("acceleration");
     // A restart reads the rates of the step that wrote the state; a new run computes them.
     if (!ratesFromState) evaluateRates();
-    else eos_->pressures(s_.fluid.size(), s_.fluid.density.data(), s_.fluid.pressure.data());
+    else fluidPressures();
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::fluidPressures()
+{
+    // One batched call of the equation of state per thread.
+    auto& f = s_.fluid;
+    inThreadBlocks(f.size(), parallelThreshold, [&](std::size_t first, std::size_t count) {
+        eos_->pressures(count, f.density.data() + first, f.pressure.data() + first);
+    });
 }
 
 template <int Dim>
@@ -206,17 +217,22 @@ void WcsphSolver<Dim>::step(Real dt)
     prepare();
     momentum();
     auto& a = f.vector("acceleration");
-#pragma omp parallel for schedule(static) if (nf >= parallelThreshold)
-    for (Index i = 0; i < nf; ++i) f.velocity[std::size_t(i)] += dt * a[std::size_t(i)];
-    std::copy(f.velocity.begin(), f.velocity.end(), v_.begin());
-    continuity();
+    // The continuity pass reads the new velocity from v_ (the walls' part stays).
 #pragma omp parallel for schedule(static) if (nf >= parallelThreshold)
     for (Index i = 0; i < nf; ++i) {
         const std::size_t k = std::size_t(i);
-        f.density[k] += half * drho[k];
-        f.position[k] += half * f.velocity[k];
+        f.velocity[k] += dt * a[k];
+        v_[k] = f.velocity[k];
     }
-    eos_->pressures(f.size(), f.density.data(), f.pressure.data());
+    continuity();
+    // The second half-drift and the end pressures in one parallel region.
+    inThreadBlocks(f.size(), parallelThreshold, [&](std::size_t first, std::size_t count) {
+        for (std::size_t k = first; k < first + count; ++k) {
+            f.density[k] += half * drho[k];
+            f.position[k] += half * f.velocity[k];
+        }
+        eos_->pressures(count, f.density.data() + first, f.pressure.data() + first);
+    });
     s_.time += dt;
     s_.dt = dt;
     ++s_.step;
@@ -228,7 +244,7 @@ void WcsphSolver<Dim>::evaluateRates()
     prepare();
     momentum();
     continuity();
-    eos_->pressures(s_.fluid.size(), s_.fluid.density.data(), s_.fluid.pressure.data());
+    fluidPressures();
 }
 
 template <int Dim>
@@ -238,18 +254,25 @@ void WcsphSolver<Dim>::prepare()
     auto& w = s_.wall;
     const std::size_t nf = f.size(), nw = w.size(), n = nf + nw;
 
-    if (needsRebuild()) rebuildNeighbours();
-    else std::copy(f.position.begin(), f.position.end(), x_.begin());
+    const bool searched = needsRebuild();
+    if (searched) rebuildNeighbours();
 
-    eos_->pressures(nf, f.density.data(), f.pressure.data());
     rho_.resize(n);
     p_.resize(n);
     m_.resize(n);
     v_.resize(n);
-    std::copy(f.density.begin(), f.density.end(), rho_.begin());
-    std::copy(f.pressure.begin(), f.pressure.end(), p_.begin());
-    std::copy(f.mass.begin(), f.mass.end(), m_.begin());
-    std::copy(f.velocity.begin(), f.velocity.end(), v_.begin());
+    // The pressures and the fluid's part of the source arrays, in one parallel region
+    // (wallPressure fills the rest; a search has copied the positions).
+    inThreadBlocks(nf, parallelThreshold, [&](std::size_t first, std::size_t count) {
+        eos_->pressures(count, f.density.data() + first, f.pressure.data() + first);
+        for (std::size_t k = first; k < first + count; ++k) {
+            if (!searched) x_[k] = f.position[k];
+            rho_[k] = f.density[k];
+            p_[k] = f.pressure[k];
+            m_[k] = f.mass[k];
+            v_[k] = f.velocity[k];
+        }
+    });
     if (nw > 0) wallPressure();
 
     corrected_ = correction_->usesMatrices()
@@ -303,25 +326,38 @@ void WcsphSolver<Dim>::rebuildNeighbours()
         searchesSinceSort_ = 0;
     }
     x_.resize(nf + nw);
-    std::copy(f.position.begin(), f.position.end(), x_.begin());
-    std::copy(w.position.begin(), w.position.end(), x_.begin() + Index(nf));
+    xSearched_.resize(nf);
+    const Index n = Index(nf + nw);
+#pragma omp parallel for schedule(static) if (n >= parallelThreshold)
+    for (Index i = 0; i < n; ++i) {
+        const std::size_t k = std::size_t(i);
+        if (k < nf) x_[k] = xSearched_[k] = f.position[k];
+        else x_[k] = w.position[k - nf];
+    }
     grid_.build(x_, reach);
     findNeighbours(grid_, x_, f.position, reach, verletFluid_);
     if (nw > 0) {
-        findNeighbours(grid_, x_, w.position, reach, wallList_);
-        // Keep the fluid sources (ascending indices: fluid come first in each row).
-        Index out = 0;
-        for (std::size_t i = 0; i < nw; ++i) {
-            const Index first = wallList_.offsets[i], last = wallList_.offsets[i + 1];
-            wallList_.offsets[i] = out;
-            for (Index k = first; k < last && std::size_t(wallList_.neighbours[std::size_t(k)]) < nf; ++k) {
-                wallList_.neighbours[std::size_t(out++)] = wallList_.neighbours[std::size_t(k)];
-            }
+        findNeighbours(grid_, x_, w.position, reach, wallCandidates_);
+        // Keep the fluid sources: they come first in each (ascending) row. Count, sum, copy.
+        auto& offsets = wallList_.offsets;
+        offsets.resize(nw + 1);
+        offsets[0] = 0;
+        const Index nwi = Index(nw);
+        auto fluidSources = [&](std::size_t i) {
+            const std::int32_t* first = wallCandidates_.begin(i);
+            return Index(std::lower_bound(first, wallCandidates_.end(i), std::int32_t(nf)) - first);
+        };
+#pragma omp parallel for schedule(static) if (nwi >= parallelThreshold)
+        for (Index i = 0; i < nwi; ++i) offsets[std::size_t(i) + 1] = fluidSources(std::size_t(i));
+        for (std::size_t i = 0; i < nw; ++i) offsets[i + 1] += offsets[i];
+        wallList_.neighbours.resize(std::size_t(offsets[nw]));
+#pragma omp parallel for schedule(static) if (nwi >= parallelThreshold)
+        for (Index i = 0; i < nwi; ++i) {
+            const std::size_t k = std::size_t(i);
+            std::copy(wallCandidates_.begin(k), wallCandidates_.begin(k) + (offsets[k + 1] - offsets[k]),
+                      wallList_.neighbours.begin() + offsets[k]);
         }
-        wallList_.offsets[nw] = out;
-        wallList_.neighbours.resize(std::size_t(out));
     }
-    xSearched_ = f.position;
     rebuild_ = false;
     ++rebuilds_;
 }
@@ -436,10 +472,12 @@ void WcsphSolver<Dim>::buildPairs()
     auto& offsets = fluidList_.offsets;
     offsets.resize(nf + 1);
     offsets[0] = 0;
+    pairs_.x.resize(nf);
 #pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
         const std::size_t ii = std::size_t(i);
         const Vec<Dim> xi = x_[ii];
+        pairs_.x[ii] = xi; // the targets' positions, for the correction
         Index count = 0;
         for (Index k = verletFluid_.offsets[ii]; k < verletFluid_.offsets[ii + 1]; ++k) {
             count += (x_[std::size_t(verletFluid_.neighbours[std::size_t(k)])] - xi).squaredNorm() < radius2;
@@ -450,7 +488,6 @@ void WcsphSolver<Dim>::buildPairs()
     const std::size_t np = std::size_t(offsets[nf]);
     fluidList_.neighbours.resize(np);
     pairs_.list = &fluidList_;
-    pairs_.x.assign(f.position.begin(), f.position.end());
     pairs_.h.resize(nf, h_);
     pairs_.self.resize(nf);
     pairs_.dx.resize(np);

@@ -140,6 +140,7 @@ private:
     Vec<Dim> gradientWeight(std::size_t k) const;
     int gradientMode(bool correctedTerm) const;
     void wallPressure();
+    void fluidPressures(); // the fluid's pressures from its densities
     bool needsRebuild() const;
     void rebuildNeighbours();
     void buildPairs();
@@ -163,6 +164,7 @@ private:
     // kernel radius in fluidList_ (exactly the pairs a fresh search would find).
     CellGrid<Dim> grid_;
     NeighbourList verletFluid_, wallList_, fluidList_;
+    NeighbourList wallCandidates_; // wall targets' search, fluid and wall sources
     std::vector<Vec<Dim>> xSearched_; // fluid positions at the last search
     Real skin_ = 0.0;
     bool rebuild_ = true;
