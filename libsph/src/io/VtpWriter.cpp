@@ -1,4 +1,4 @@
-// Particle sets to VTK XML PolyData (.vtp): appended raw binary, zlib-compressed, double
+// Particle sets to VTK XML PolyData (.vtp): appended raw binary, zlib-compressed (level 1), double
 // precision, one vertex cell per particle so ParaView draws points without a Glyph filter.
 // The file is written under a temporary name and renamed, so it is never seen half-written.
 #include "sph/io/ParticleIO.hpp"
@@ -158,7 +158,11 @@ void writeVtp(const fs::path& file, ParticleSet<Dim>& set, Real time)
     writer->EncodeAppendedDataOff(); // raw bytes after the XML, not base64: smaller and faster
     writer->SetHeaderTypeToUInt64(); // arrays over 4 GiB
     writer->SetIdTypeToInt64();
+    // Level 1: the write is serial and sits inside the time loop (about 35 ms at dx 0.01 with
+    // the default level, 3% of the 2-thread dam-break run between outputs); level 1 compresses
+    // about twice as fast for files about 10% larger.
     vtkNew<vtkZLibDataCompressor> compressor;
+    compressor->SetCompressionLevel(1);
     writer->SetCompressor(compressor);
 
     const int ok = writer->Write();

@@ -14,7 +14,7 @@ namespace sph {
 
 namespace {
 
-constexpr Index parallelThreshold = 2048;
+constexpr Index parallelThreshold = 1024;
 
 } // namespace
 
@@ -134,15 +134,18 @@ void Csf::accelerate(FluidSystem<Dim>& s, const PairData<Dim>& p, std::vector<Ve
     }
 
     // 2-3. Normals from the corrected gradient of c~ over the whole neighbourhood; reliability.
-    correction_->compute(p, w.full);
+    //    Through the correction's compact operators where it has them (built from the moment
+    //    sums the solver's pair pass left in p), else through its per-pair weights.
+    if (correction_->computeOperators(p, w.ops)) {
+        gradient(p, w.ops, w.colour, w.colourGradient);
+    } else {
+        correction_->compute(p, w.full);
+        gradient(list, w.full, w.colour, w.colourGradient);
+    }
 #pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
     for (Index i = 0; i < ni; ++i) {
         const std::size_t ii = std::size_t(i);
-        Vec<Dim> g = Vec<Dim>::Zero();
-        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
-            const std::size_t kk = std::size_t(k);
-            g += (w.colour[std::size_t(list.neighbours[kk])] - w.colour[ii]) * w.full.b[kk];
-        }
+        const Vec<Dim> g = w.colourGradient[ii];
         // The colour gradient of the band vanishes where the drop is thinner than the support (a
         // jet or filament: c~ is uniform across it); the exact gradient of c~(x), which sees the
         // empty outside, does not: on free-surface particles it takes over there. (Not in the

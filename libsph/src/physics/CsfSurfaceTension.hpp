@@ -88,10 +88,11 @@ private:
     template <int Dim>
     struct Work {
         std::vector<Real> colour, kappa, smoothed, delta;
-        std::vector<Vec<Dim>> gradient, unitNormal, force;
+        std::vector<Vec<Dim>> gradient, colourGradient, unitNormal, force;
         std::vector<std::uint8_t> reliable, fitted;
         PairMask keep;
         Weights<Dim> full, restricted;
+        GradientOperators<Dim> ops;
     };
 
     std::unique_ptr<Correction> correction_;
