@@ -111,6 +111,7 @@ def plot_history(histories, path):
         ax1.plot(t, [r["radiusMin"] / R for r in rows], lw=1, ls="--", color=line.get_color())
         ax2.semilogy(t[1:], [r["kineticEnergy"] for r in rows[1:]], lw=1, label=corr)
     ax1.axhline(1.0, color="k", lw=0.8)
+    ax1.set_ylim(0.8, 1.3)  # an escaping particle (a failed run) would flatten the others
     ax1.set_xlabel("t [ms]")
     ax1.set_ylabel("surface radius / R (max solid, min dashed)")
     ax1.legend(fontsize=8)
