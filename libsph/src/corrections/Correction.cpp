@@ -59,7 +59,7 @@ void Correction::computeFiltered(const PairData<Dim>& p, const PairMask& keep,
     cut.moments.clear(); // sums over all pairs: not those of the cut
     const bool hasGradient = cut.gradW.size() == cut.pairs();
     const Index n = Index(cut.pairs());
-#pragma omp parallel for schedule(static) if (n >= 4096)
+#pragma omp parallel for schedule(static) if (n >= 1024)
     for (Index k = 0; k < n; ++k) {
         if (keep[std::size_t(k)]) continue;
         cut.W[std::size_t(k)] = 0.0;

@@ -14,7 +14,7 @@ namespace sph {
 
 namespace {
 
-constexpr Index parallelThreshold = 4096;
+constexpr Index parallelThreshold = 1024;
 
 // The inner model, built through the registry from the same dictionary (its keywords sit next
 // to the wrapper's). Cuts do not nest: the inner model must not be discontinuity-aware itself.
