@@ -14,8 +14,8 @@ speed of the whole run. Then, for each thread count, the run restarts from the t
 particle-steps and interactions per second. One CSV row per (dx, correction, threads): dx, threads,
 correction, particles (fluid + wall), steps, seconds, particleStepsPerSecond,
 interactionsPerSecond, costVsNone (time per step relative to none at the same dx and threads),
-frontError, wholeRunParticleStepsPerSecond, outcome. Each speed run is repeated --repeat times and
-the fastest kept (on a shared virtual machine the spread is +-25%; the fastest is the least
+frontError, wholeRunParticleStepsPerSecond, outcome. Each speed run is repeated --repeat times (the
+thread counts in turn) and the fastest kept (on a shared virtual machine the spread is +-25%; the fastest is the least
 disturbed); medianParticleStepsPerSecond gives the median. --noFront stops the first run at
 --start instead (no front error, faster). Standard library only.
 """
@@ -94,29 +94,34 @@ def main():
                     f = re.search(r"T in \[.*\]: ([0-9.]+)%", fout)
                     front = f.group(1) if f else ""
                 # The speed runs: restart at --start for --window seconds, one output at the end.
+                # The thread counts take turns within each repeat, so that a slow spell of the
+                # machine hits them alike instead of all repeats of one of them.
+                end = f"{float(a.start) + float(a.window):.6g}"
+                samples = {threads: [] for threads in a.threads}
+                failed = {}
+                for _ in range(a.repeat if rc == 0 else 0):
+                    for threads in a.threads:
+                        if threads in failed:
+                            continue
+                        rc2, out2 = run([os.path.join(bindir, "damBreakFoam")] + sets
+                                        + ["-set", f"system/controlDict:startTime={a.start}",
+                                           "-set", f"system/controlDict:endTime={end}",
+                                           "-set", f"system/controlDict:writeInterval={a.window}"], threads, case)
+                        if rc2 != 0:
+                            failed[threads] = "speed run stopped: " + out2.strip().splitlines()[-1][:120]
+                            continue
+                        samples[threads].append(speed(out2))
+                        for d in os.listdir(case):  # keep the start directory for the next run
+                            if re.fullmatch(r"[0-9.e+-]+", d) and abs(float(d) - float(end)) < 1e-9:
+                                shutil.rmtree(os.path.join(case, d))
                 for threads in a.threads:
                     row = {"dx": dx, "threads": threads, "correction": corr, "frontError": front,
                            "wholeRunParticleStepsPerSecond": whole if threads == a.frontThreads else "",
-                           "outcome": outcome}
-                    if rc == 0:
-                        end = f"{float(a.start) + float(a.window):.6g}"
-                        samples = []
-                        for _ in range(a.repeat):
-                            rc2, out2 = run([os.path.join(bindir, "damBreakFoam")] + sets
-                                            + ["-set", f"system/controlDict:startTime={a.start}",
-                                               "-set", f"system/controlDict:endTime={end}",
-                                               "-set", f"system/controlDict:writeInterval={a.window}"], threads, case)
-                            if rc2 != 0:
-                                row["outcome"] = "speed run stopped: " + out2.strip().splitlines()[-1][:120]
-                                break
-                            samples.append(speed(out2))
-                            for d in os.listdir(case):  # keep the start directory for the next run
-                                if re.fullmatch(r"[0-9.e+-]+", d) and abs(float(d) - float(end)) < 1e-9:
-                                    shutil.rmtree(os.path.join(case, d))
-                        if samples:
-                            samples.sort(key=lambda x: float(x["particleStepsPerSecond"]))
-                            row.update(samples[-1])
-                            row["medianParticleStepsPerSecond"] = samples[len(samples) // 2]["particleStepsPerSecond"]
+                           "outcome": failed.get(threads, outcome)}
+                    got = sorted(samples[threads], key=lambda x: float(x["particleStepsPerSecond"]))
+                    if got:
+                        row.update(got[-1])
+                        row["medianParticleStepsPerSecond"] = got[len(got) // 2]["particleStepsPerSecond"]
                     rows.append(row)
                     print(", ".join(f"{k} {v}" for k, v in row.items()), flush=True)
                 shutil.rmtree(case)
