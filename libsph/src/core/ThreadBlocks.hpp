@@ -13,6 +13,13 @@
 
 namespace sph {
 
+// The library's one threshold for OpenMP loops over particles (or pairs): below it the loop runs
+// on one thread, because waking the thread team (about 3 us a region on the 2-core test machine)
+// costs more than the work; above, a per-target loop over ~25 pairs is already 100 times that.
+// At 4096 the dam break's 2736 wall targets were searched serially at every Verlet rebuild and
+// the droplet's 1600-particle colour gradient ran on one thread (14% of its time).
+inline constexpr Index parallelThreshold = 1024;
+
 template <class Body>
 void inThreadBlocks(std::size_t n, Index threshold, const Body& body)
 {

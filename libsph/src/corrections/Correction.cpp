@@ -3,6 +3,7 @@
 // runs, and the generic discontinuity cut for models that take no pair subset (a filtered copy of
 // the pair data). Keywords: type (selection); each model reads its own.
 #include "sph/corrections/Correction.hpp"
+#include "core/ThreadBlocks.hpp"
 
 #include "sph/core/Error.hpp"
 
@@ -59,7 +60,7 @@ void Correction::computeFiltered(const PairData<Dim>& p, const PairMask& keep,
     cut.moments.clear(); // sums over all pairs: not those of the cut
     const bool hasGradient = cut.gradW.size() == cut.pairs();
     const Index n = Index(cut.pairs());
-#pragma omp parallel for schedule(static) if (n >= 1024)
+#pragma omp parallel for schedule(static) if (n >= parallelThreshold)
     for (Index k = 0; k < n; ++k) {
         if (keep[std::size_t(k)]) continue;
         cut.W[std::size_t(k)] = 0.0;

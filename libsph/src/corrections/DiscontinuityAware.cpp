@@ -3,6 +3,7 @@
 // DiscontinuityAware.hpp. Keywords: type, correction (discontinuityAware only), discontinuity
 // { type plane|region; point; normal; }, and the inner model's (e.g. maxConditionNumber).
 #include "DiscontinuityAware.hpp"
+#include "core/ThreadBlocks.hpp"
 
 #include "sph/core/Error.hpp"
 
@@ -13,8 +14,6 @@
 namespace sph {
 
 namespace {
-
-constexpr Index parallelThreshold = 1024;
 
 // The inner model, built through the registry from the same dictionary (its keywords sit next
 // to the wrapper's). Cuts do not nest: the inner model must not be discontinuity-aware itself.

@@ -21,6 +21,7 @@
 // The condition number bounds how much the weights amplify noise in f (|sum_j b_j| ~ cond / h),
 // which is what destabilises a flow solver long before round-off (cond * 1e-16) matters.
 #include "sph/core/Dictionary.hpp"
+#include "core/ThreadBlocks.hpp"
 #include "sph/corrections/PairData.hpp"
 
 #include <Eigen/LU>
@@ -60,9 +61,6 @@ inline Real readMinRcond(const Dictionary& dict)
     }
     return 1.0 / maxCond;
 }
-
-// Below a few thousand targets waking the thread team costs more than the loop.
-constexpr Index parallelThreshold = 1024;
 
 // body(i) for every target, OpenMP over targets (each writes only its own pair range).
 template <int Dim, class Body>

@@ -16,10 +16,6 @@ namespace sph {
 
 namespace {
 
-// Below about a thousand items waking the thread team (about 3 us on the 2-core test machine)
-// costs more than the loop; above, a per-target loop over ~25 pairs is already 100 times that.
-// (At 4096 the droplet's 1600-particle colour gradient ran on one thread: 14% of its time.)
-constexpr Index parallelThreshold = 1024;
 
 // Scratch for the batched kernel call, kept between steps by the calling thread.
 struct KernelScratch {

@@ -1,6 +1,7 @@
 // `columnHeight`: residual column height at the back wall, eta/(n^2 a) vs t sqrt(g/a)
 // (Martin & Moyce 1952).
 #include "ColumnHeight.hpp"
+#include "core/ThreadBlocks.hpp"
 
 #include "SurgeFront.hpp"
 
@@ -47,7 +48,7 @@ void ColumnHeight::writeRow(const FluidSystem<Dim>& s)
         const Index n = Index(x.size());
         std::vector<char> inBand(x.size());
         // Every step, so in parallel like the search in outermost.
-#pragma omp parallel for schedule(static) if (n >= 1024)
+#pragma omp parallel for schedule(static) if (n >= parallelThreshold)
         for (Index i = 0; i < n; ++i) inBand[std::size_t(i)] = x[std::size_t(i)][0] < wallPosition_ + band;
         const Real top = SurgeFront::outermost<Dim>(x, Dim - 1, inBand, splash);
         const Real height = top - floorPosition_ + offset;

@@ -1,5 +1,6 @@
 // `energy`: kinetic and gravitational potential energy of the fluid.
 #include "Energy.hpp"
+#include "core/ThreadBlocks.hpp"
 
 #include <vector>
 
@@ -24,7 +25,7 @@ void Energy::writeRow(const FluidSystem<Dim>& s)
     Real potential = 0.0;
     const Index n = Index(f.size());
     // Every step, so in parallel (the sums' last bits then depend on the thread count).
-#pragma omp parallel for reduction(+ : kinetic, potential) schedule(static) if (n >= 1024)
+#pragma omp parallel for reduction(+ : kinetic, potential) schedule(static) if (n >= parallelThreshold)
     for (Index k = 0; k < n; ++k) {
         const std::size_t i = std::size_t(k);
         kinetic += 0.5 * f.mass[i] * f.velocity[i].squaredNorm();

@@ -1,5 +1,6 @@
 // `surgeFront`: dam-break surge front x_f/L against t sqrt(2g/L) (Martin & Moyce 1952).
 #include "SurgeFront.hpp"
+#include "core/ThreadBlocks.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -40,8 +41,6 @@ SurgeFront::SurgeFront(const std::string& name, const Dictionary& dict,
 }
 
 namespace {
-
-constexpr Index parallelThreshold = 1024;
 
 // A candidate: its coordinate, ties broken by index, so that the candidates have one order
 // (outermost first) whatever the thread count.

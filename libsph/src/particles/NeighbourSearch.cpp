@@ -15,9 +15,6 @@ namespace sph {
 
 namespace {
 
-// The library's threshold: at every Verlet rebuild of the dam break even the 2736 wall targets
-// (a serial search below 4096) cost more than waking the thread team.
-constexpr Index parallelThreshold = 1024;
 // Targets per dynamic chunk: enough to amortise the scheduling, few enough to balance clusters.
 constexpr int chunk = 256;
 

@@ -2,6 +2,7 @@
 // Keywords: type, sigma, curvature, reliableNormal, freeSurface, maxCurvature, curvatureSmoothing,
 // zeroNetForce.
 #include "CsfSurfaceTension.hpp"
+#include "core/ThreadBlocks.hpp"
 
 #include "sph/core/Error.hpp"
 
@@ -14,7 +15,15 @@ namespace sph {
 
 namespace {
 
-constexpr Index parallelThreshold = 1024;
+// The curvature of the parallel curve (surface) `offset` further along the normal: the level sets
+// of a normal field are parallel, and kappa(s) = kappa / (1 + kappa s / (d - 1)). An offset
+// comparable to 1/kappa (denominator <= 1/2) leaves kappa as it is.
+template <int Dim>
+Real parallelCurvature(Real kappa, Real offset)
+{
+    const Real denominator = 1.0 + kappa * offset / Real(std::max(Dim - 1, 1));
+    return denominator > 0.5 ? kappa / denominator : kappa;
+}
 
 } // namespace
 
@@ -77,8 +86,7 @@ void Csf::fitCurvature(FluidSystem<Dim>& s, const PairData<Dim>& p)
             // there: without it kappa and the Laplace pressure are 1/(2R/dx) too large (+2.2%
             // on the droplet tutorial).
             const Real outwards = 0.5 * std::pow(s.fluid.mass[ii] / s.fluid.density[ii], 1.0 / Dim);
-            const Real denominator = 1.0 + kappa * outwards / Real(std::max(Dim - 1, 1));
-            if (denominator > 0.5) kappa /= denominator;
+            kappa = parallelCurvature<Dim>(kappa, outwards);
             const Real bound = maxCurvature_ / p.h[ii];
             w.kappa[ii] = std::clamp(kappa, -bound, bound);
             w.fitted[ii] = 1;
@@ -100,6 +108,53 @@ void Csf::fitCurvature(FluidSystem<Dim>& s, const PairData<Dim>& p)
         w.smoothed[ii] = sumW > 0 ? sum / sumW : 0.0;
     }
     std::swap(w.kappa, w.smoothed);
+}
+
+template <int Dim>
+void Csf::divergenceCurvature(const PairData<Dim>& p)
+{
+    // Steps 4-5 with `curvature divergence` (the default, the paper's method).
+    Work<Dim>& w = std::get<Dim - 1>(work_);
+    const auto& list = *p.list;
+    const std::size_t n = p.targets();
+    const Index ni = Index(n);
+
+    // 4. Curvature: the corrected divergence of n^ over the reliable-normal neighbours only.
+    w.keep.resize(p.pairs());
+#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+    for (Index i = 0; i < ni; ++i) {
+        const std::size_t ii = std::size_t(i);
+        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+            const std::size_t j = std::size_t(list.neighbours[std::size_t(k)]);
+            w.keep[std::size_t(k)] = (j == ii || (w.reliable[ii] && w.reliable[j])) ? 1 : 0;
+        }
+    }
+    correction_->computeMasked(p, w.keep, w.restricted);
+
+    // 5. kappa, moved from the centroid of the restricted neighbourhood back to x_i.
+    w.kappa.assign(n, 0.0);
+#pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
+    for (Index i = 0; i < ni; ++i) {
+        const std::size_t ii = std::size_t(i);
+        if (!w.reliable[ii]) continue;
+        Real div = 0.0, sumW = 0.0;
+        Vec<Dim> centroid = Vec<Dim>::Zero();
+        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+            const std::size_t kk = std::size_t(k);
+            if (!w.keep[kk]) continue;
+            div += w.restricted.b[kk].dot(w.unitNormal[std::size_t(list.neighbours[kk])] - w.unitNormal[ii]);
+            const Real wv = p.W[kk] * p.V[kk];
+            centroid += wv * p.dx[kk];
+            sumW += wv;
+        }
+        Real kappa = -div;
+        // (the shift is > 0 where the centroid lies inside)
+        if (centroidShift_ && sumW > 0) kappa = parallelCurvature<Dim>(kappa, w.unitNormal[ii].dot(centroid) / sumW);
+        // A resolved curvature is below 1/h; beyond it kappa is the noise of a particle-scale
+        // wrinkle or an unresolved corner or jet, whose force would only feed the wrinkle.
+        const Real bound = maxCurvature_ / p.h[ii];
+        w.kappa[ii] = std::clamp(kappa, -bound, bound);
+    }
 }
 
 template <int Dim>
@@ -161,49 +216,8 @@ void Csf::accelerate(FluidSystem<Dim>& s, const PairData<Dim>& p, std::vector<Ve
         normal[ii] = w.unitNormal[ii];
     }
 
-    if (surfaceFit_) {
-        fitCurvature(s, p);
-    } else {
-        // 4. Curvature: the corrected divergence of n^ over the reliable-normal neighbours only.
-        w.keep.resize(p.pairs());
-    #pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
-        for (Index i = 0; i < ni; ++i) {
-            const std::size_t ii = std::size_t(i);
-            for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
-                const std::size_t j = std::size_t(list.neighbours[std::size_t(k)]);
-                w.keep[std::size_t(k)] = (j == ii || (w.reliable[ii] && w.reliable[j])) ? 1 : 0;
-            }
-        }
-        correction_->computeMasked(p, w.keep, w.restricted);
-
-        // 5. kappa, moved from the centroid of the restricted neighbourhood back to x_i.
-        w.kappa.assign(n, 0.0);
-    #pragma omp parallel for schedule(static) if (ni >= parallelThreshold)
-        for (Index i = 0; i < ni; ++i) {
-            const std::size_t ii = std::size_t(i);
-            if (!w.reliable[ii]) continue;
-            Real div = 0.0, sumW = 0.0;
-            Vec<Dim> centroid = Vec<Dim>::Zero();
-            for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
-                const std::size_t kk = std::size_t(k);
-                if (!w.keep[kk]) continue;
-                div += w.restricted.b[kk].dot(w.unitNormal[std::size_t(list.neighbours[kk])] - w.unitNormal[ii]);
-                const Real wv = p.W[kk] * p.V[kk];
-                centroid += wv * p.dx[kk];
-                sumW += wv;
-            }
-            Real kappa = -div;
-            if (centroidShift_ && sumW > 0) {
-                const Real shift = w.unitNormal[ii].dot(centroid) / sumW; // > 0: centroid inside
-                const Real denominator = 1.0 + kappa * shift / Real(std::max(Dim - 1, 1));
-                if (denominator > 0.5) kappa /= denominator; // a shift comparable to 1/kappa: leave it
-            }
-            // A resolved curvature is below 1/h; beyond it kappa is the noise of a particle-scale
-            // wrinkle or an unresolved corner or jet, whose force would only feed the wrinkle.
-            const Real bound = maxCurvature_ / p.h[ii];
-            w.kappa[ii] = std::clamp(kappa, -bound, bound);
-        }
-    }
+    if (surfaceFit_) fitCurvature(s, p);
+    else divergenceCurvature(p);
 
     // 6. Smoothing: Shepard averages of kappa over the reliable-normal neighbours (the kept
     //    pairs of step 4). The divergence of a unit normal is a second derivative of the particle
@@ -230,9 +244,8 @@ void Csf::accelerate(FluidSystem<Dim>& s, const PairData<Dim>& p, std::vector<Ve
                 // sets are more curved, and a plain average would bias kappa up (+3.4% on a
                 // static disc at R = 11 dx).
                 const Real kj = w.kappa[std::size_t(list.neighbours[kk])];
-                const Real denominator = 1.0 + kj * w.unitNormal[ii].dot(p.dx[kk]) / Real(std::max(Dim - 1, 1));
                 const Real wv = p.W[kk] * p.V[kk];
-                sum += wv * (denominator > 0.5 ? kj / denominator : kj);
+                sum += wv * parallelCurvature<Dim>(kj, w.unitNormal[ii].dot(p.dx[kk]));
                 sumW += wv;
             }
             w.smoothed[ii] = sumW > 0 ? sum / sumW : w.kappa[ii];

@@ -84,6 +84,8 @@ public:
 private:
     template <int Dim>
     void fitCurvature(FluidSystem<Dim>& s, const PairData<Dim>& p);
+    template <int Dim>
+    void divergenceCurvature(const PairData<Dim>& p);
 
     template <int Dim>
     struct Work {

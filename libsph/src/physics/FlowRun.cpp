@@ -79,7 +79,7 @@ std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphS
     };
     const Index n = Index(f.size());
     Index first = n;
-#pragma omp parallel for reduction(min : first) schedule(static) if (n >= 1024)
+#pragma omp parallel for reduction(min : first) schedule(static) if (n >= parallelThreshold)
     for (Index i = 0; i < n; ++i) {
         const std::size_t k = std::size_t(i);
         if (!finite(k) || outsideBand(k) || outsideDomain(k)) first = std::min(first, i);
@@ -106,7 +106,7 @@ void snapshot(const ParticleSet<Dim>& from, ParticleSet<Dim>& to)
         to = from;
         return;
     }
-    inThreadBlocks(from.size(), 1024, [&](std::size_t first, std::size_t count) {
+    inThreadBlocks(from.size(), parallelThreshold, [&](std::size_t first, std::size_t count) {
         to.copyRange(from, first, first + count);
     });
 }

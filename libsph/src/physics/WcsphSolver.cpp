@@ -18,8 +18,6 @@
 namespace sph {
 
 namespace {
-
-constexpr Index parallelThreshold = 1024;
 // Pair loops use plain static schedules: contiguous halves of the cell-sorted particles keep
 // each thread's memory local. Measured at dx 0.01 on 2 threads (fpm, from t = 0.3 s): static
 // 2.78 M particle-steps/s, guided 2.74, static chunks of 64 2.66, dynamic chunks of 32 2.51.
