@@ -52,10 +52,12 @@ std::string describe(const ParticleSet<Dim>& set, std::size_t i)
     return ss.str();
 }
 
-// The first guard the state violates, or nothing. The scan is parallel (the first violating
-// particle by index, whatever the thread count); only that particle's message is built.
+// The first guard the state violates, or nothing; `keep` receives a copy of the fluid in the
+// same parallel pass (the next step's last good state if none is violated: one pass over the
+// particles instead of a scan and a copy). The scan finds the first violating particle by
+// index, whatever the thread count; only that particle's message is built.
 template <int Dim>
-std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphSettings& st)
+std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphSettings& st, ParticleSet<Dim>& keep)
 {
     const auto& f = s.fluid;
     const auto& neighbours = f.integer("neighbours");
@@ -77,13 +79,19 @@ std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphS
         }
         return false;
     };
-    const Index n = Index(f.size());
-    Index first = n;
-#pragma omp parallel for reduction(min : first) schedule(static) if (n >= parallelThreshold)
-    for (Index i = 0; i < n; ++i) {
-        const std::size_t k = std::size_t(i);
-        if (!finite(k) || outsideBand(k) || outsideDomain(k)) first = std::min(first, i);
-    }
+    const std::size_t n = f.size();
+    std::size_t first = n;
+    const bool copied = !keep.sameLayout(f);
+    if (copied) keep = f; // the first steps, a new field: copy the layout too
+    inThreadBlocks(n, parallelThreshold, [&](std::size_t begin, std::size_t count) {
+        if (!copied) keep.copyRange(f, begin, begin + count);
+        std::size_t k = begin;
+        while (k < begin + count && finite(k) && !outsideBand(k) && !outsideDomain(k)) ++k;
+        if (k < begin + count) {
+#pragma omp critical(sphGuardFirst)
+            first = std::min(first, k);
+        }
+    });
     if (first == n) return std::nullopt;
     const std::size_t i = std::size_t(first);
     if (!finite(i)) return "non-finite state (position, velocity or density is NaN or Inf) of " + describe(f, i);
@@ -94,21 +102,6 @@ std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphS
         return ss.str();
     }
     return "particle left the domain (system/sphSolution guards/domain): " + describe(f, i);
-}
-
-// to = from, for the last good state the guards restore. Every step, so the copy is parallel over
-// particles (done serially it was a quarter of the serial work of a dam-break step); the layout
-// (field names, sizes) is copied only when it changes: the first step, a new field.
-template <int Dim>
-void snapshot(const ParticleSet<Dim>& from, ParticleSet<Dim>& to)
-{
-    if (!to.sameLayout(from)) {
-        to = from;
-        return;
-    }
-    inThreadBlocks(from.size(), parallelThreshold, [&](std::size_t first, std::size_t count) {
-        to.copyRange(from, first, first + count);
-    });
 }
 
 template <int Dim>
@@ -197,7 +190,10 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     const Real t0 = s.time;
     const Real logInterval = (time.endTime() - time.startTime()) / 100.0;
     Real nextLog = t0;
-    FluidSystem<Dim> lastGood;
+    // The last good state, which the guards restore, and the copy of the state after a step
+    // that becomes it when the step passes them (swapped, not copied again).
+    ParticleSet<Dim> lastGood = s.fluid, next;
+    Real lastGoodTime = s.time;
     while (s.time < time.endTime() - 1e-12 * time.writeInterval()) {
         StepReport rep = solver.stableStep();
         Real target = 0.0;
@@ -212,23 +208,23 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
                << " (system/sphSolution guards); state written to " << time.timeName(s.time) << "/";
             throw Error(ss.str());
         }
-        snapshot(s.fluid, lastGood.fluid);
-        lastGood.time = s.time;
         solver.step(rep.dt);
         if (landed) s.time = target; // output times come from the write index, not the sum of steps
         ++summary.steps;
         summary.interactions += Real(solver.pairs());
-        if (auto bad = violatedGuard(s, solver.settings())) {
+        if (auto bad = violatedGuard(s, solver.settings(), next)) {
             const Real failed = s.time;
-            s.fluid = lastGood.fluid;
-            s.time = lastGood.time;
+            s.fluid = std::move(lastGood);
+            s.time = lastGoodTime;
             writeState(s);
             std::ostringstream ss;
-            ss << "Stability guard in the step from time " << lastGood.time << " to " << failed << ": " << *bad
-               << ". The last good state (time " << lastGood.time << ") is in " << time.timeName(lastGood.time)
+            ss << "Stability guard in the step from time " << lastGoodTime << " to " << failed << ": " << *bad
+               << ". The last good state (time " << lastGoodTime << ") is in " << time.timeName(lastGoodTime)
                << "/ and " << fluidPvd.path().filename().string();
             throw Error(ss.str());
         }
+        std::swap(lastGood, next);
+        lastGoodTime = s.time;
         for (auto& fo : functions) fo->execute(s);
         if (landed) {
             writeState(s); // an output time, or the end time

@@ -171,12 +171,16 @@ StepReport WcsphSolver<Dim>::stableStep() const
 {
     const auto& v = s_.fluid.velocity;
     const auto& a = s_.fluid.vector("acceleration");
-    Real vmax2 = 0.0, amax2 = 0.0;
-    const Index nf = Index(v.size());
+    // The maxima of the last step's end state, which step() took in its last pass.
+    Real vmax2 = maxima_.v2, amax2 = maxima_.a2;
+    if (maxima_.step != s_.step) {
+        vmax2 = amax2 = 0.0;
+        const Index nf = Index(v.size());
 #pragma omp parallel for reduction(max : vmax2, amax2) schedule(static) if (nf >= parallelThreshold)
-    for (Index i = 0; i < nf; ++i) {
-        vmax2 = std::max(vmax2, v[std::size_t(i)].squaredNorm());
-        amax2 = std::max(amax2, a[std::size_t(i)].squaredNorm());
+        for (Index i = 0; i < nf; ++i) {
+            vmax2 = std::max(vmax2, v[std::size_t(i)].squaredNorm());
+            amax2 = std::max(amax2, a[std::size_t(i)].squaredNorm());
+        }
     }
     StepReport r{settings_.cfl * h_ / (eos_->c0() + std::sqrt(vmax2)), "cfl"};
     const Real nu = settings_.mu / settings_.rho0;
@@ -206,12 +210,18 @@ void WcsphSolver<Dim>::step(Real dt)
     auto& drho = f.scalar("densityRate");
     const Index nf = Index(f.size());
     const Real half = 0.5 * dt;
-#pragma omp parallel for schedule(static) if (nf >= parallelThreshold)
+    // The first half-drift, with the largest displacement since the search that decides whether
+    // this step searches again (one parallel region for both).
+    const bool sinceSearch = xSearched_.size() == f.size();
+    Real moved2 = 0.0;
+#pragma omp parallel for reduction(max : moved2) schedule(static) if (nf >= parallelThreshold)
     for (Index i = 0; i < nf; ++i) {
         const std::size_t k = std::size_t(i);
         f.position[k] += half * f.velocity[k];
         f.density[k] += half * drho[k];
+        if (sinceSearch) moved2 = std::max(moved2, (f.position[k] - xSearched_[k]).squaredNorm());
     }
+    moved2_ = sinceSearch ? moved2 : -1.0;
     prepare();
     momentum();
     auto& a = f.vector("acceleration");
@@ -223,17 +233,28 @@ void WcsphSolver<Dim>::step(Real dt)
         v_[k] = f.velocity[k];
     }
     continuity();
-    // The second half-drift and the end pressures in one parallel region.
+    // The second half-drift, the end pressures and the maxima of |v| and |a| that the next
+    // stableStep() needs, in one parallel region.
+    Real vmax2 = 0.0, amax2 = 0.0;
     inThreadBlocks(f.size(), parallelThreshold, [&](std::size_t first, std::size_t count) {
+        Real v2 = 0.0, a2 = 0.0;
         for (std::size_t k = first; k < first + count; ++k) {
             f.density[k] += half * drho[k];
             f.position[k] += half * f.velocity[k];
+            v2 = std::max(v2, f.velocity[k].squaredNorm());
+            a2 = std::max(a2, a[k].squaredNorm());
         }
         eos_->pressures(count, f.density.data() + first, f.pressure.data() + first);
+#pragma omp critical(sphStepMaxima)
+        {
+            vmax2 = std::max(vmax2, v2);
+            amax2 = std::max(amax2, a2);
+        }
     });
     s_.time += dt;
     s_.dt = dt;
     ++s_.step;
+    maxima_ = {s_.step, vmax2, amax2};
 }
 
 template <int Dim>
@@ -253,6 +274,7 @@ void WcsphSolver<Dim>::prepare()
     const std::size_t nf = f.size(), nw = w.size(), n = nf + nw;
 
     const bool searched = needsRebuild();
+    moved2_ = -1.0; // used: a later prepare() without a drift measures afresh
     if (searched) rebuildNeighbours();
 
     rho_.resize(n);
@@ -296,11 +318,16 @@ bool WcsphSolver<Dim>::needsRebuild() const
     const auto& x = s_.fluid.position;
     if (rebuild_ || xSearched_.size() != x.size() || x_.size() != x.size() + s_.wall.size()) return true;
     // A pair can have come closer than the radius only if a particle moved more than skin / 2
-    // (fluid-fluid) or skin (fluid-wall; walls are fixed).
-    Real moved2 = 0.0;
-    const Index nf = Index(x.size());
+    // (fluid-fluid) or skin (fluid-wall; walls are fixed). step()'s drift has the displacement.
+    Real moved2 = moved2_;
+    if (moved2 < 0) {
+        moved2 = 0.0;
+        const Index nf = Index(x.size());
 #pragma omp parallel for reduction(max : moved2) schedule(static) if (nf >= parallelThreshold)
-    for (Index i = 0; i < nf; ++i) moved2 = std::max(moved2, (x[std::size_t(i)] - xSearched_[std::size_t(i)]).squaredNorm());
+        for (Index i = 0; i < nf; ++i) {
+            moved2 = std::max(moved2, (x[std::size_t(i)] - xSearched_[std::size_t(i)]).squaredNorm());
+        }
+    }
     return 4.0 * moved2 >= skin_ * skin_;
 }
 
@@ -406,56 +433,68 @@ void WcsphSolver<Dim>::wallPressure()
     // Adami, Hu & Adams (2012) eq. 27 with fixed walls (a_w = 0):
     //   p_w = (sum_f p_f W_wf + g . sum_f rho_f (x_w - x_f) W_wf) / sum_f W_wf,
     // rho_w from the inverse equation of state; no-slip velocity -sum_f v_f W_wf / sum_f W_wf.
-    auto& f = s_.fluid;
-    auto& w = s_.wall;
-    const std::size_t nf = f.size(), nw = w.size();
+    const auto& w = s_.wall;
+    const std::size_t nw = w.size();
     const std::size_t np = wallList_.pairs();
     wallR_.resize(np);
     wallW_.resize(np);
     const Index nwi = Index(nw);
-#pragma omp parallel for schedule(static) if (nwi >= parallelThreshold)
-    for (Index i = 0; i < nwi; ++i) {
-        const Vec<Dim> xw = w.position[std::size_t(i)];
-        for (Index k = wallList_.offsets[std::size_t(i)]; k < wallList_.offsets[std::size_t(i) + 1]; ++k) {
-            const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
-            // Fluid sources only; candidates beyond the radius (the skin) get W = 0.
-            wallR_[std::size_t(k)] = (xw - x_[j]).norm();
-        }
-    }
-    evaluateKernel(*kernel_, np, wallR_.data(), h_, wallW_.data(), nullptr);
     const Vec<Dim> g = s_.gravity;
-#pragma omp parallel for schedule(static) if (nwi >= parallelThreshold)
-    for (Index i = 0; i < nwi; ++i) {
-        const std::size_t iw = std::size_t(i);
-        const Vec<Dim> xw = w.position[iw];
-        Real sumW = 0.0, sumP = 0.0;
-        Vec<Dim> sumRhoX = Vec<Dim>::Zero(), sumV = Vec<Dim>::Zero();
-        for (Index k = wallList_.offsets[iw]; k < wallList_.offsets[iw + 1]; ++k) {
-            const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
-            const Real W = wallW_[std::size_t(k)];
-            sumW += W;
-            sumP += p_[j] * W;
-            sumRhoX += (rho_[j] * W) * (xw - x_[j]);
-            sumV += W * v_[j];
+    // Distances, kernel and sums in one parallel region, a block of wall targets at a time (one
+    // batched kernel call per block), as in buildPairs.
+    const Index blocks = (nwi + pairBlock - 1) / pairBlock;
+#pragma omp parallel for schedule(dynamic, balancedChunk(blocks)) if (nwi >= parallelThreshold)
+    for (Index b = 0; b < blocks; ++b) {
+        const std::size_t i0 = std::size_t(b * pairBlock), i1 = std::size_t(std::min(nwi, (b + 1) * pairBlock));
+        const std::size_t k0 = std::size_t(wallList_.offsets[i0]), k1 = std::size_t(wallList_.offsets[i1]);
+        for (std::size_t iw = i0; iw < i1; ++iw) {
+            const Vec<Dim> xw = w.position[iw];
+            for (Index k = wallList_.offsets[iw]; k < wallList_.offsets[iw + 1]; ++k) {
+                const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
+                // Fluid sources only; candidates beyond the radius (the skin) get W = 0.
+                wallR_[std::size_t(k)] = (xw - x_[j]).norm();
+            }
         }
-        Real pw = 0.0;
-        Vec<Dim> vw = Vec<Dim>::Zero();
-        if (sumW > 0) {
-            pw = (sumP + g.dot(sumRhoX)) / sumW;
-            vw = -sumV / sumW;
-        }
-        // Walls push but do not pull: a negative extrapolated pressure (a splash leaving the
-        // wall) is set to the background pressure, which avoids fluid sticking to walls.
-        pw = std::max(pw, eos_->backgroundPressure());
-        const Real rw = eos_->density(pw);
-        w.pressure[iw] = pw;
-        w.density[iw] = rw;
-        w.velocity[iw] = vw;
-        rho_[nf + iw] = rw;
-        p_[nf + iw] = pw;
-        m_[nf + iw] = w.mass[iw];
-        v_[nf + iw] = Vec<Dim>::Zero(); // walls are fixed: continuity sees their true velocity
+        kernel_->evaluateUniform(k1 - k0, wallR_.data() + k0, h_, wallW_.data() + k0, nullptr);
+        for (std::size_t iw = i0; iw < i1; ++iw) wallSource(iw, g);
     }
+}
+
+// Wall particle iw's pressure, density and velocity from its fluid neighbours (wallW_ holds the
+// kernel values of its pairs).
+template <int Dim>
+inline void WcsphSolver<Dim>::wallSource(std::size_t iw, const Vec<Dim>& g)
+{
+    auto& w = s_.wall;
+    const std::size_t nf = s_.fluid.size();
+    const Vec<Dim> xw = w.position[iw];
+    Real sumW = 0.0, sumP = 0.0;
+    Vec<Dim> sumRhoX = Vec<Dim>::Zero(), sumV = Vec<Dim>::Zero();
+    for (Index k = wallList_.offsets[iw]; k < wallList_.offsets[iw + 1]; ++k) {
+        const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
+        const Real W = wallW_[std::size_t(k)];
+        sumW += W;
+        sumP += p_[j] * W;
+        sumRhoX += (rho_[j] * W) * (xw - x_[j]);
+        sumV += W * v_[j];
+    }
+    Real pw = 0.0;
+    Vec<Dim> vw = Vec<Dim>::Zero();
+    if (sumW > 0) {
+        pw = (sumP + g.dot(sumRhoX)) / sumW;
+        vw = -sumV / sumW;
+    }
+    // Walls push but do not pull: a negative extrapolated pressure (a splash leaving the
+    // wall) is set to the background pressure, which avoids fluid sticking to walls.
+    pw = std::max(pw, eos_->backgroundPressure());
+    const Real rw = eos_->density(pw);
+    w.pressure[iw] = pw;
+    w.density[iw] = rw;
+    w.velocity[iw] = vw;
+    rho_[nf + iw] = rw;
+    p_[nf + iw] = pw;
+    m_[nf + iw] = w.mass[iw];
+    v_[nf + iw] = Vec<Dim>::Zero(); // walls are fixed: continuity sees their true velocity
 }
 
 template <int Dim>
@@ -471,7 +510,7 @@ void WcsphSolver<Dim>::buildPairs()
     offsets.resize(nf + 1);
     offsets[0] = 0;
     pairs_.x.resize(nf);
-#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
+#pragma omp parallel for schedule(dynamic, balancedChunk(nfi)) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
         const std::size_t ii = std::size_t(i);
         const Vec<Dim> xi = x_[ii];
@@ -494,28 +533,7 @@ void WcsphSolver<Dim>::buildPairs()
     pairs_.gradW.resize(np);
     r_.resize(np);
     dWdr_.resize(np);
-#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
-    for (Index i = 0; i < nfi; ++i) {
-        const std::size_t ii = std::size_t(i);
-        const Vec<Dim> xi = x_[ii];
-        pairs_.self[ii] = -1;
-        std::size_t kk = std::size_t(offsets[ii]);
-        for (Index c = verletFluid_.offsets[ii]; c < verletFluid_.offsets[ii + 1]; ++c) {
-            const std::int32_t jj = verletFluid_.neighbours[std::size_t(c)];
-            const std::size_t j = std::size_t(jj);
-            const Vec<Dim> d = x_[j] - xi;
-            const Real r2 = d.squaredNorm();
-            if (!(r2 < radius2)) continue;
-            fluidList_.neighbours[kk] = jj;
-            pairs_.dx[kk] = d;
-            pairs_.V[kk] = m_[j] / rho_[j];
-            r_[kk] = std::sqrt(r2);
-            if (j == ii) pairs_.self[ii] = Index(kk);
-            ++kk;
-        }
-    }
-    evaluateKernel(*kernel_, np, r_.data(), h_, pairs_.W.data(), dWdr_.data());
-    // grad_i W_ij = W'(r) (x_i - x_j) / r = -W'(r) d_ij / r; in the same pass the kernel sum
+    // grad_i W_ij = W'(r) (x_i - x_j) / r = -W'(r) d_ij / r; with it the kernel sum
     // sum_j W_ij V_j (about 1 in the bulk, about 0.5 at a free surface, small for splash
     // particles: field `kernelSum`) and the neighbour count (field `neighbours`, self and walls
     // included) that the density guard uses to tell splashes from the bulk.
@@ -526,21 +544,48 @@ void WcsphSolver<Dim>::buildPairs()
     const bool moments = corrected_;
     if (moments) pairs_.moments.resize(nf);
     else pairs_.moments.clear();
-#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
-    for (Index i = 0; i < nfi; ++i) {
-        const std::size_t ii = std::size_t(i);
-        Real sum = 0.0;
-        PairMoments<Dim> m;
-        for (Index k = offsets[ii]; k < offsets[ii + 1]; ++k) {
-            const std::size_t kk = std::size_t(k);
-            const Real r = r_[kk];
-            pairs_.gradW[kk] = r > 0 ? Vec<Dim>((-dWdr_[kk] / r) * pairs_.dx[kk]) : Vec<Dim>::Zero();
-            sum += pairs_.W[kk] * pairs_.V[kk];
-            if (moments) m.add(pairs_.W[kk], pairs_.V[kk], pairs_.gradW[kk], pairs_.dx[kk]);
+    // The fill, the kernel and the sums in one parallel region, a block of targets at a time:
+    // one batched kernel call per block, and the block's pairs are still in cache for the sums.
+    // (As three regions of their own they cost two more fork/joins a step, and the pair arrays
+    // went through memory three times.) The blocks do not depend on the thread count.
+    const Index blocks = (nfi + pairBlock - 1) / pairBlock;
+#pragma omp parallel for schedule(dynamic, balancedChunk(blocks)) if (nfi >= parallelThreshold)
+    for (Index b = 0; b < blocks; ++b) {
+        const std::size_t i0 = std::size_t(b * pairBlock), i1 = std::size_t(std::min(nfi, (b + 1) * pairBlock));
+        for (std::size_t ii = i0; ii < i1; ++ii) {
+            const Vec<Dim> xi = x_[ii];
+            pairs_.self[ii] = -1;
+            std::size_t kk = std::size_t(offsets[ii]);
+            for (Index c = verletFluid_.offsets[ii]; c < verletFluid_.offsets[ii + 1]; ++c) {
+                const std::int32_t jj = verletFluid_.neighbours[std::size_t(c)];
+                const std::size_t j = std::size_t(jj);
+                const Vec<Dim> d = x_[j] - xi;
+                const Real r2 = d.squaredNorm();
+                if (!(r2 < radius2)) continue;
+                fluidList_.neighbours[kk] = jj;
+                pairs_.dx[kk] = d;
+                pairs_.V[kk] = m_[j] / rho_[j];
+                r_[kk] = std::sqrt(r2);
+                if (j == ii) pairs_.self[ii] = Index(kk);
+                ++kk;
+            }
         }
-        kernelSum[ii] = sum;
-        neighbours[ii] = int(offsets[ii + 1] - offsets[ii]);
-        if (moments) pairs_.moments[ii] = m;
+        const std::size_t k0 = std::size_t(offsets[i0]), k1 = std::size_t(offsets[i1]);
+        kernel_->evaluateUniform(k1 - k0, r_.data() + k0, h_, pairs_.W.data() + k0, dWdr_.data() + k0);
+        for (std::size_t ii = i0; ii < i1; ++ii) {
+            Real sum = 0.0;
+            PairMoments<Dim> m;
+            for (Index k = offsets[ii]; k < offsets[ii + 1]; ++k) {
+                const std::size_t kk = std::size_t(k);
+                const Real r = r_[kk];
+                pairs_.gradW[kk] = r > 0 ? Vec<Dim>((-dWdr_[kk] / r) * pairs_.dx[kk]) : Vec<Dim>::Zero();
+                sum += pairs_.W[kk] * pairs_.V[kk];
+                if (moments) m.add(pairs_.W[kk], pairs_.V[kk], pairs_.gradW[kk], pairs_.dx[kk]);
+            }
+            kernelSum[ii] = sum;
+            neighbours[ii] = int(offsets[ii + 1] - offsets[ii]);
+            if (moments) pairs_.moments[ii] = m;
+        }
     }
 }
 
@@ -592,7 +637,7 @@ void WcsphSolver<Dim>::momentumPass()
         if (moments) sum.template tail<Dim>() += (df * wv) * d;
     };
 
-#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
+#pragma omp parallel for schedule(dynamic, balancedChunk(nfi)) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
         const std::size_t ii = std::size_t(i);
         const Real rhoi = rho_[ii], pi = p_[ii];
@@ -666,7 +711,7 @@ void WcsphSolver<Dim>::continuityPass()
     using SumsOfVelocity = Eigen::Matrix<Real, Ops::columns, Dim>;
     const auto& W = pairs_.W;
 
-#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
+#pragma omp parallel for schedule(dynamic, balancedChunk(nfi)) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
         const std::size_t ii = std::size_t(i);
         const Real rhoi = rho_[ii];

@@ -140,6 +140,10 @@ private:
     Vec<Dim> gradientWeight(std::size_t k) const;
     int gradientMode(bool correctedTerm) const;
     void wallPressure();
+    void wallSource(std::size_t iw, const Vec<Dim>& g);
+    // Targets per block in the pair-building loops: a block's pairs (~25 a target) stay in
+    // cache between the fill, the batched kernel call and the sums.
+    static constexpr Index pairBlock = 64;
     void fluidPressures(); // the fluid's pressures from its densities
     bool needsRebuild() const;
     void rebuildNeighbours();
@@ -168,6 +172,11 @@ private:
     std::vector<Vec<Dim>> xSearched_; // fluid positions at the last search
     Real skin_ = 0.0;
     bool rebuild_ = true;
+    Real moved2_ = -1.0; // largest squared displacement since the search (step()'s drift; < 0: unknown)
+    struct StepMaxima {
+        Index step = -1; // the state's step number they belong to
+        Real v2 = 0.0, a2 = 0.0;
+    } maxima_; // max |v|^2 and |a|^2 of the end state of step(), for stableStep()
     std::size_t rebuilds_ = 0;
     int searchesSinceSort_ = 0;
     std::vector<Vec<Dim>> x_, v_;
