@@ -18,12 +18,21 @@ frontError, wholeRunParticleStepsPerSecond, outcome. Each speed run is repeated 
 thread counts in turn) and the fastest kept (on a shared virtual machine the spread is +-25%; the fastest is the least
 disturbed); medianParticleStepsPerSecond gives the median. --noFront stops the first run at
 --start instead (no front error, faster). Standard library only.
+
+Thread scaling: speedUp is the fastest run on N threads over the fastest on 1, medianSpeedUp the
+median over the repeats of (N threads / 1 thread) within one repeat. Before and after each
+repeat, sphThreadCapacity (test/benchmark/threadCapacity.cpp; in the build's bin/ when it was
+built) measures what the machine itself gives N threads over one on work with nothing shared;
+machineCapacity is its median over the configuration's repeats and minMachineCapacity the
+lowest. On this project's 2-core virtual machine it drops to 1.3-1.6 for minutes when the host
+shares the cores: a speed-up measured then says that, not what the solver can do.
 """
 import argparse
 import csv
 import os
 import re
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -38,6 +47,16 @@ def run(cmd, threads, cwd):
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     p = subprocess.run(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     return p.returncode, p.stdout
+
+
+def capacity(bindir, threads):
+    """sphThreadCapacity's figure for `threads` threads, or None if it is not built."""
+    exe = os.path.join(bindir, "sphThreadCapacity")
+    if not os.path.exists(exe) or int(threads) < 2:
+        return None
+    p = subprocess.run([exe, "--threads", str(threads), "--seconds", "0.2"], stdout=subprocess.PIPE, text=True)
+    m = re.match(r"capacity ([0-9.]+)", p.stdout)
+    return float(m.group(1)) if m else None
 
 
 def settings(dx, corr):
@@ -98,8 +117,13 @@ def main():
                 # machine hits them alike instead of all repeats of one of them.
                 end = f"{float(a.start) + float(a.window):.6g}"
                 samples = {threads: [] for threads in a.threads}
+                ratios = {threads: [] for threads in a.threads}
+                probes = []
+                most = max(a.threads, key=int)
                 failed = {}
                 for _ in range(a.repeat if rc == 0 else 0):
+                    probes.append(capacity(bindir, most))
+                    this = {}
                     for threads in a.threads:
                         if threads in failed:
                             continue
@@ -111,9 +135,15 @@ def main():
                             failed[threads] = "speed run stopped: " + out2.strip().splitlines()[-1][:120]
                             continue
                         samples[threads].append(speed(out2))
+                        this[threads] = float(samples[threads][-1]["particleStepsPerSecond"])
                         for d in os.listdir(case):  # keep the start directory for the next run
                             if re.fullmatch(r"[0-9.e+-]+", d) and abs(float(d) - float(end)) < 1e-9:
                                 shutil.rmtree(os.path.join(case, d))
+                    for threads in a.threads:
+                        if threads in this and "1" in this:
+                            ratios[threads].append(this[threads] / this["1"])
+                    probes.append(capacity(bindir, most))
+                probes = [c for c in probes if c is not None]
                 for threads in a.threads:
                     row = {"dx": dx, "threads": threads, "correction": corr, "frontError": front,
                            "wholeRunParticleStepsPerSecond": whole if threads == a.frontThreads else "",
@@ -122,6 +152,14 @@ def main():
                     if got:
                         row.update(got[-1])
                         row["medianParticleStepsPerSecond"] = got[len(got) // 2]["particleStepsPerSecond"]
+                    one = sorted(samples.get("1", []), key=lambda x: float(x["particleStepsPerSecond"]))
+                    if got and one and threads != "1":
+                        row["speedUp"] = f"{float(got[-1]['particleStepsPerSecond']) / float(one[-1]['particleStepsPerSecond']):.2f}"
+                        if ratios[threads]:
+                            row["medianSpeedUp"] = f"{statistics.median(ratios[threads]):.2f}"
+                        if probes:
+                            row["machineCapacity"] = f"{statistics.median(probes):.2f}"
+                            row["minMachineCapacity"] = f"{min(probes):.2f}"
                     rows.append(row)
                     print(", ".join(f"{k} {v}" for k, v in row.items()), flush=True)
                 shutil.rmtree(case)
@@ -137,8 +175,8 @@ def main():
             r["costVsNone"] = f"{b / float(r['particleStepsPerSecond']):.2f}"
     os.makedirs(os.path.dirname(os.path.abspath(a.out)), exist_ok=True)
     fields = ["dx", "threads", "correction", "particles", "steps", "seconds", "particleStepsPerSecond",
-              "medianParticleStepsPerSecond", "interactionsPerSecond", "costVsNone", "frontError",
-              "wholeRunParticleStepsPerSecond", "outcome"]
+              "medianParticleStepsPerSecond", "interactionsPerSecond", "costVsNone", "speedUp", "medianSpeedUp",
+              "machineCapacity", "minMachineCapacity", "frontError", "wholeRunParticleStepsPerSecond", "outcome"]
     with open(a.out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
         w.writeheader()

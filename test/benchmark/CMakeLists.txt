@@ -10,3 +10,9 @@ target_compile_options(sphBenchmarkNeighbours PRIVATE -Wall -Wextra)
 add_executable(sphBenchmarkCorrections correctionsBenchmark.cpp)
 target_link_libraries(sphBenchmarkCorrections PRIVATE sph::sph benchmark::benchmark)
 target_compile_options(sphBenchmarkCorrections PRIVATE -Wall -Wextra)
+
+# The machine's own thread capacity, next to every thread-scaling sample of the flow benchmarks.
+find_package(OpenMP REQUIRED)
+add_executable(sphThreadCapacity threadCapacity.cpp)
+target_link_libraries(sphThreadCapacity PRIVATE OpenMP::OpenMP_CXX)
+target_compile_options(sphThreadCapacity PRIVATE -Wall -Wextra)

@@ -5,7 +5,6 @@
 // thread team costs more than the work.
 #include "sph/core/Types.hpp"
 
-#include <algorithm>
 #include <cstddef>
 
 #ifdef _OPENMP
@@ -20,21 +19,6 @@ namespace sph {
 // At 4096 the dam break's 2736 wall targets were searched serially at every Verlet rebuild and
 // the droplet's 1600-particle colour gradient ran on one thread (14% of its time).
 inline constexpr Index parallelThreshold = 1024;
-
-// The chunk of a `schedule(dynamic, chunk)` loop over n targets of pair work (the momentum,
-// continuity, pair-building and correction loops): about 16 chunks a thread, so that a thread
-// that runs slower (a virtual CPU shared with the host, an interrupt) takes fewer of them instead
-// of holding up the others at the end of the loop, for a few dozen atomic increments a loop.
-// Each target writes only its own results, so these loops give the same bits on any schedule.
-inline int balancedChunk(Index n)
-{
-#ifdef _OPENMP
-    const Index chunks = 16 * Index(omp_get_max_threads());
-#else
-    const Index chunks = 16;
-#endif
-    return int(std::max<Index>(1, n / chunks));
-}
 
 template <class Body>
 void inThreadBlocks(std::size_t n, Index threshold, const Body& body)

@@ -67,7 +67,7 @@ template <int Dim, class Body>
 void forEachTarget(const PairData<Dim>& p, const Body& body)
 {
     const Index n = Index(p.targets());
-#pragma omp parallel for schedule(dynamic, balancedChunk(n)) if (n >= parallelThreshold)
+#pragma omp parallel for schedule(static) if (n >= parallelThreshold)
     for (Index i = 0; i < n; ++i) body(std::size_t(i));
 }
 

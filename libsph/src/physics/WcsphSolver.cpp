@@ -435,35 +435,39 @@ void WcsphSolver<Dim>::wallPressure()
     // rho_w from the inverse equation of state; no-slip velocity -sum_f v_f W_wf / sum_f W_wf.
     const auto& w = s_.wall;
     const std::size_t nw = w.size();
-    const std::size_t np = wallList_.pairs();
-    wallR_.resize(np);
-    wallW_.resize(np);
     const Index nwi = Index(nw);
     const Vec<Dim> g = s_.gravity;
     // Distances, kernel and sums in one parallel region, a block of wall targets at a time (one
-    // batched kernel call per block), as in buildPairs.
+    // batched kernel call per block, the block's distances and W in a scratch array of the
+    // thread), as in buildPairs.
     const Index blocks = (nwi + pairBlock - 1) / pairBlock;
-#pragma omp parallel for schedule(dynamic, balancedChunk(blocks)) if (nwi >= parallelThreshold)
-    for (Index b = 0; b < blocks; ++b) {
-        const std::size_t i0 = std::size_t(b * pairBlock), i1 = std::size_t(std::min(nwi, (b + 1) * pairBlock));
-        const std::size_t k0 = std::size_t(wallList_.offsets[i0]), k1 = std::size_t(wallList_.offsets[i1]);
-        for (std::size_t iw = i0; iw < i1; ++iw) {
-            const Vec<Dim> xw = w.position[iw];
-            for (Index k = wallList_.offsets[iw]; k < wallList_.offsets[iw + 1]; ++k) {
-                const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
-                // Fluid sources only; candidates beyond the radius (the skin) get W = 0.
-                wallR_[std::size_t(k)] = (xw - x_[j]).norm();
+#pragma omp parallel if (nwi >= parallelThreshold)
+    {
+        std::vector<Real> r, W;
+#pragma omp for schedule(static)
+        for (Index b = 0; b < blocks; ++b) {
+            const std::size_t i0 = std::size_t(b * pairBlock), i1 = std::size_t(std::min(nwi, (b + 1) * pairBlock));
+            const std::size_t k0 = std::size_t(wallList_.offsets[i0]), k1 = std::size_t(wallList_.offsets[i1]);
+            r.resize(k1 - k0);
+            W.resize(k1 - k0);
+            for (std::size_t iw = i0; iw < i1; ++iw) {
+                const Vec<Dim> xw = w.position[iw];
+                for (Index k = wallList_.offsets[iw]; k < wallList_.offsets[iw + 1]; ++k) {
+                    const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
+                    // Fluid sources only; candidates beyond the radius (the skin) get W = 0.
+                    r[std::size_t(k) - k0] = (xw - x_[j]).norm();
+                }
             }
+            kernel_->evaluateUniform(k1 - k0, r.data(), h_, W.data(), nullptr);
+            for (std::size_t iw = i0; iw < i1; ++iw) wallSource(iw, g, W.data(), k0);
         }
-        kernel_->evaluateUniform(k1 - k0, wallR_.data() + k0, h_, wallW_.data() + k0, nullptr);
-        for (std::size_t iw = i0; iw < i1; ++iw) wallSource(iw, g);
     }
 }
 
-// Wall particle iw's pressure, density and velocity from its fluid neighbours (wallW_ holds the
-// kernel values of its pairs).
+// Wall particle iw's pressure, density and velocity from its fluid neighbours; pairW[k - first]
+// is the kernel value of pair k of wallList_.
 template <int Dim>
-inline void WcsphSolver<Dim>::wallSource(std::size_t iw, const Vec<Dim>& g)
+inline void WcsphSolver<Dim>::wallSource(std::size_t iw, const Vec<Dim>& g, const Real* pairW, std::size_t first)
 {
     auto& w = s_.wall;
     const std::size_t nf = s_.fluid.size();
@@ -472,7 +476,7 @@ inline void WcsphSolver<Dim>::wallSource(std::size_t iw, const Vec<Dim>& g)
     Vec<Dim> sumRhoX = Vec<Dim>::Zero(), sumV = Vec<Dim>::Zero();
     for (Index k = wallList_.offsets[iw]; k < wallList_.offsets[iw + 1]; ++k) {
         const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
-        const Real W = wallW_[std::size_t(k)];
+        const Real W = pairW[std::size_t(k) - first];
         sumW += W;
         sumP += p_[j] * W;
         sumRhoX += (rho_[j] * W) * (xw - x_[j]);
@@ -510,7 +514,7 @@ void WcsphSolver<Dim>::buildPairs()
     offsets.resize(nf + 1);
     offsets[0] = 0;
     pairs_.x.resize(nf);
-#pragma omp parallel for schedule(dynamic, balancedChunk(nfi)) if (nfi >= parallelThreshold)
+#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
         const std::size_t ii = std::size_t(i);
         const Vec<Dim> xi = x_[ii];
@@ -531,8 +535,6 @@ void WcsphSolver<Dim>::buildPairs()
     pairs_.W.resize(np);
     pairs_.V.resize(np);
     pairs_.gradW.resize(np);
-    r_.resize(np);
-    dWdr_.resize(np);
     // grad_i W_ij = W'(r) (x_i - x_j) / r = -W'(r) d_ij / r; with it the kernel sum
     // sum_j W_ij V_j (about 1 in the bulk, about 0.5 at a free surface, small for splash
     // particles: field `kernelSum`) and the neighbour count (field `neighbours`, self and walls
@@ -547,44 +549,51 @@ void WcsphSolver<Dim>::buildPairs()
     // The fill, the kernel and the sums in one parallel region, a block of targets at a time:
     // one batched kernel call per block, and the block's pairs are still in cache for the sums.
     // (As three regions of their own they cost two more fork/joins a step, and the pair arrays
-    // went through memory three times.) The blocks do not depend on the thread count.
+    // went through memory three times.) The distances and W' live only as long as their block,
+    // in a scratch array of the thread. The blocks do not depend on the thread count.
     const Index blocks = (nfi + pairBlock - 1) / pairBlock;
-#pragma omp parallel for schedule(dynamic, balancedChunk(blocks)) if (nfi >= parallelThreshold)
-    for (Index b = 0; b < blocks; ++b) {
-        const std::size_t i0 = std::size_t(b * pairBlock), i1 = std::size_t(std::min(nfi, (b + 1) * pairBlock));
-        for (std::size_t ii = i0; ii < i1; ++ii) {
-            const Vec<Dim> xi = x_[ii];
-            pairs_.self[ii] = -1;
-            std::size_t kk = std::size_t(offsets[ii]);
-            for (Index c = verletFluid_.offsets[ii]; c < verletFluid_.offsets[ii + 1]; ++c) {
-                const std::int32_t jj = verletFluid_.neighbours[std::size_t(c)];
-                const std::size_t j = std::size_t(jj);
-                const Vec<Dim> d = x_[j] - xi;
-                const Real r2 = d.squaredNorm();
-                if (!(r2 < radius2)) continue;
-                fluidList_.neighbours[kk] = jj;
-                pairs_.dx[kk] = d;
-                pairs_.V[kk] = m_[j] / rho_[j];
-                r_[kk] = std::sqrt(r2);
-                if (j == ii) pairs_.self[ii] = Index(kk);
-                ++kk;
+#pragma omp parallel if (nfi >= parallelThreshold)
+    {
+        std::vector<Real> r, dWdr;
+#pragma omp for schedule(static)
+        for (Index b = 0; b < blocks; ++b) {
+            const std::size_t i0 = std::size_t(b * pairBlock), i1 = std::size_t(std::min(nfi, (b + 1) * pairBlock));
+            const std::size_t k0 = std::size_t(offsets[i0]), k1 = std::size_t(offsets[i1]);
+            r.resize(k1 - k0);
+            dWdr.resize(k1 - k0);
+            for (std::size_t ii = i0; ii < i1; ++ii) {
+                const Vec<Dim> xi = x_[ii];
+                pairs_.self[ii] = -1;
+                std::size_t kk = std::size_t(offsets[ii]);
+                for (Index c = verletFluid_.offsets[ii]; c < verletFluid_.offsets[ii + 1]; ++c) {
+                    const std::int32_t jj = verletFluid_.neighbours[std::size_t(c)];
+                    const std::size_t j = std::size_t(jj);
+                    const Vec<Dim> d = x_[j] - xi;
+                    const Real r2 = d.squaredNorm();
+                    if (!(r2 < radius2)) continue;
+                    fluidList_.neighbours[kk] = jj;
+                    pairs_.dx[kk] = d;
+                    pairs_.V[kk] = m_[j] / rho_[j];
+                    r[kk - k0] = std::sqrt(r2);
+                    if (j == ii) pairs_.self[ii] = Index(kk);
+                    ++kk;
+                }
             }
-        }
-        const std::size_t k0 = std::size_t(offsets[i0]), k1 = std::size_t(offsets[i1]);
-        kernel_->evaluateUniform(k1 - k0, r_.data() + k0, h_, pairs_.W.data() + k0, dWdr_.data() + k0);
-        for (std::size_t ii = i0; ii < i1; ++ii) {
-            Real sum = 0.0;
-            PairMoments<Dim> m;
-            for (Index k = offsets[ii]; k < offsets[ii + 1]; ++k) {
-                const std::size_t kk = std::size_t(k);
-                const Real r = r_[kk];
-                pairs_.gradW[kk] = r > 0 ? Vec<Dim>((-dWdr_[kk] / r) * pairs_.dx[kk]) : Vec<Dim>::Zero();
-                sum += pairs_.W[kk] * pairs_.V[kk];
-                if (moments) m.add(pairs_.W[kk], pairs_.V[kk], pairs_.gradW[kk], pairs_.dx[kk]);
+            kernel_->evaluateUniform(k1 - k0, r.data(), h_, pairs_.W.data() + k0, dWdr.data());
+            for (std::size_t ii = i0; ii < i1; ++ii) {
+                Real sum = 0.0;
+                PairMoments<Dim> m;
+                for (Index k = offsets[ii]; k < offsets[ii + 1]; ++k) {
+                    const std::size_t kk = std::size_t(k);
+                    const Real rk = r[kk - k0];
+                    pairs_.gradW[kk] = rk > 0 ? Vec<Dim>((-dWdr[kk - k0] / rk) * pairs_.dx[kk]) : Vec<Dim>::Zero();
+                    sum += pairs_.W[kk] * pairs_.V[kk];
+                    if (moments) m.add(pairs_.W[kk], pairs_.V[kk], pairs_.gradW[kk], pairs_.dx[kk]);
+                }
+                kernelSum[ii] = sum;
+                neighbours[ii] = int(offsets[ii + 1] - offsets[ii]);
+                if (moments) pairs_.moments[ii] = m;
             }
-            kernelSum[ii] = sum;
-            neighbours[ii] = int(offsets[ii + 1] - offsets[ii]);
-            if (moments) pairs_.moments[ii] = m;
         }
     }
 }
@@ -637,7 +646,7 @@ void WcsphSolver<Dim>::momentumPass()
         if (moments) sum.template tail<Dim>() += (df * wv) * d;
     };
 
-#pragma omp parallel for schedule(dynamic, balancedChunk(nfi)) if (nfi >= parallelThreshold)
+#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
         const std::size_t ii = std::size_t(i);
         const Real rhoi = rho_[ii], pi = p_[ii];
@@ -711,7 +720,7 @@ void WcsphSolver<Dim>::continuityPass()
     using SumsOfVelocity = Eigen::Matrix<Real, Ops::columns, Dim>;
     const auto& W = pairs_.W;
 
-#pragma omp parallel for schedule(dynamic, balancedChunk(nfi)) if (nfi >= parallelThreshold)
+#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
     for (Index i = 0; i < nfi; ++i) {
         const std::size_t ii = std::size_t(i);
         const Real rhoi = rho_[ii];

@@ -140,7 +140,7 @@ private:
     Vec<Dim> gradientWeight(std::size_t k) const;
     int gradientMode(bool correctedTerm) const;
     void wallPressure();
-    void wallSource(std::size_t iw, const Vec<Dim>& g);
+    void wallSource(std::size_t iw, const Vec<Dim>& g, const Real* pairW, std::size_t first);
     // Targets per block in the pair-building loops: a block's pairs (~25 a target) stay in
     // cache between the fill, the batched kernel call and the sums.
     static constexpr Index pairBlock = 64;
@@ -184,8 +184,6 @@ private:
     PairData<Dim> pairs_;
     Weights<Dim> weights_;
     GradientOperators<Dim> ops_;
-    std::vector<Real> r_, dWdr_;
-    std::vector<Real> wallR_, wallW_; // the wall pressure's own (fewer) pairs
     std::vector<Vec<Dim>> gradRho_;
 };
 
