@@ -125,6 +125,7 @@ DatFile runOnce(const std::string& text, const FluidSystem<2>& s, const std::str
     auto fos = build(text, contextIn(dir));
     EXPECT_EQ(fos.size(), 1u);
     for (auto& fo : fos) fo->execute(s);
+    for (auto& fo : fos) fo->flush(); // rows are buffered between outputs
     return readDat(dir.path() / "postProcessing" / name / "0" / (name + ".dat"));
 }
 
@@ -376,6 +377,7 @@ TEST(FunctionObjects, AllFourAreRegisteredAndBuiltFromOneDictionary)
     EXPECT_EQ(fos[3]->name(), "p");
     const auto s = block(4, 4, 0.05);
     for (auto& fo : fos) fo->execute(s);
+    for (auto& fo : fos) fo->flush();
     for (const char* n : {"front", "height", "e", "p"}) {
         const auto f = readDat(dir.path() / "postProcessing" / n / "0" / (std::string(n) + ".dat"));
         EXPECT_EQ(f.rows.size(), 1u) << n;
@@ -392,6 +394,7 @@ TEST(FunctionObjects, WriteEveryTwoWritesEverySecondStep)
         s.time = 0.01 * step;
         fos.at(0)->execute(s);
     }
+    fos.at(0)->flush();
     const auto f = readDat(dir.path() / "postProcessing/e/0/e.dat");
     ASSERT_EQ(f.rows.size(), 3u);
     expectClose(f.rows[0][0], 0.0);

@@ -42,6 +42,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -880,12 +881,17 @@ TEST(DataFile, HeaderRowsAndOpenFoamPlace)
         EXPECT_EQ(f.path(), expected);
         EXPECT_EQ(f.columns(), (std::vector<std::string>{"time", "p", "rho"}));
         f.write(0.5, {1.0 / 3.0, -2.5e-7});
-        // Flushed at once: another process sees the row while the run goes on.
+        // After flush() (the solvers call it at every output) another process sees the row
+        // while the run goes on.
+        f.flush();
         const auto now = lines(expected);
         ASSERT_EQ(now.size(), 2u);
         EXPECT_EQ(now[0], "# time p rho");
         EXPECT_EQ(now[1], "0.5 0.333333333333 -2.5e-07");
+        // Between flushes, a row written a second or more after the last flush flushes itself.
+        std::this_thread::sleep_for(std::chrono::milliseconds(1050));
         f.write(0.6, {1.0, 2.0});
+        EXPECT_EQ(lines(expected).size(), 3u);
         expectError([&] { f.write(0.7, {1.0}); }, {"probes.dat", "1 values for 2 columns"});
     }
     EXPECT_EQ(lines(expected).size(), 3u);

@@ -40,7 +40,6 @@ private:
     std::optional<Real> band_;
     std::optional<Real> frontOffset_;
     std::optional<Real> splashDistance_;
-    std::optional<DataFile> file_;
 };
 
 } // namespace sph

@@ -179,7 +179,20 @@ void DataFile::write(Real time, const std::vector<Real>& values)
     for (const Real v : values) row += " " + format(v);
     row += '\n';
     out_ << row;
-    out_.flush(); // a plot of a running case, or a killed one, sees every row written
+    // A flush per row was a write(2) per function object per step: on the test machine's
+    // virtual CPUs a few percent of a two-thread dam-break step, all of it serial.
+    const auto now = std::chrono::steady_clock::now();
+    if (now - flushed_ >= std::chrono::seconds(1)) {
+        out_.flush();
+        flushed_ = now;
+    }
+    if (!out_) throw Error("Cannot write data file '" + path_.string() + "'");
+}
+
+void DataFile::flush()
+{
+    out_.flush();
+    flushed_ = std::chrono::steady_clock::now();
     if (!out_) throw Error("Cannot write data file '" + path_.string() + "'");
 }
 

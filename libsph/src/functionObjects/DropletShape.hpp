@@ -37,7 +37,6 @@ public:
 
 private:
     std::optional<Real> surfaceOffset_;
-    std::optional<DataFile> file_;
 };
 
 } // namespace sph

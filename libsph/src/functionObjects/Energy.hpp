@@ -29,7 +29,6 @@ public:
 
 private:
     Real referenceLevel_;
-    std::optional<DataFile> file_;
 };
 
 } // namespace sph

@@ -33,7 +33,6 @@ private:
     std::vector<std::vector<Real>> points_;
     std::string pointsWhere_; // "system/controlDict line 4, entry 'probes/points'", for errors
     std::optional<Real> radius_;
-    std::optional<DataFile> file_;
 };
 
 } // namespace sph

@@ -52,7 +52,6 @@ private:
     Real wallPosition_;
     std::optional<Real> frontOffset_;
     std::optional<Real> splashDistance_;
-    std::optional<DataFile> file_;
 };
 
 } // namespace sph

@@ -228,6 +228,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         for (auto& fo : functions) fo->execute(s);
         if (landed) {
             writeState(s); // an output time, or the end time
+            for (auto& fo : functions) fo->flush(); // a restart from here finds every row before it
             solver.requestNeighbourRebuild(); // a restart from here searches afresh too
         }
         if (s.time >= nextLog || landed) {

@@ -1,13 +1,15 @@
 #pragma once
 // The text output of a function object, in OpenFOAM's place for it:
 //   <case>/postProcessing/<name>/<startTime>/<name>.dat
-// a header "# time col1 col2 ..." then one row per write, flushed at once so that a plot of a
-// running (or killed) case is up to date. On restart (append) the file of the run being continued
+// a header "# time col1 col2 ..." then one row per write, flushed about once a second of wall
+// time (and by flush()) so that a plot of a running (or killed) case is up to date without a
+// write to the disk for every row of every step. On restart (append) the file of the run being continued
 // is opened, rows at or after the restart time are dropped (the restarted run writes them again)
 // and new rows follow, so the file has no repeated times.
 #include "sph/core/Export.hpp"
 #include "sph/core/Types.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -30,8 +32,11 @@ public:
              const std::vector<std::string>& columns, bool append = false,
              int timePrecision = 6);
 
-    // Writes one row and flushes it; values.size() must match the columns.
+    // Writes one row, flushing the file if the last flush is a second (wall time) old or more;
+    // values.size() must match the columns.
     void write(Real time, const std::vector<Real>& values);
+    // Writes the rows still buffered to the file.
+    void flush();
 
     const std::filesystem::path& path() const { return path_; }
     const std::vector<std::string>& columns() const { return columns_; } // "time" first
@@ -44,6 +49,7 @@ private:
     std::filesystem::path path_;
     std::vector<std::string> columns_;
     std::ofstream out_;
+    std::chrono::steady_clock::time_point flushed_ = std::chrono::steady_clock::now();
 };
 
 } // namespace sph

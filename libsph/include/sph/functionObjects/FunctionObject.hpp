@@ -5,12 +5,14 @@
 // after every step; each decides from its `writeEvery` (steps, default 1) when to write a row.
 // Models implement one template for all dimensions through FunctionObjectOf (as corrections do).
 #include "sph/core/Dictionary.hpp"
+#include "sph/functionObjects/DataFile.hpp"
 #include "sph/core/Export.hpp"
 #include "sph/core/Registry.hpp"
 #include "sph/physics/FluidSystem.hpp"
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -48,6 +50,17 @@ public:
     virtual void write(const FluidSystem<1>& s) = 0;
     virtual void write(const FluidSystem<2>& s) = 0;
     virtual void write(const FluidSystem<3>& s) = 0;
+
+    // Puts every row written so far into the file. The solvers call it at every output time, so
+    // that a restart from any time directory finds all the rows before it (between outputs the
+    // file is flushed about once a second, see DataFile::write).
+    void flush()
+    {
+        if (file_) file_->flush();
+    }
+
+protected:
+    std::optional<DataFile> file_; // the model's rows, if it writes any
 
 private:
     bool due(Index step) const { return writeEvery_ <= 1 || step % writeEvery_ == 0; }
