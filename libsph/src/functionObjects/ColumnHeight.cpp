@@ -1,7 +1,6 @@
 // `columnHeight`: residual column height at the back wall, eta/(n^2 a) vs t sqrt(g/a)
 // (Martin & Moyce 1952).
 #include "ColumnHeight.hpp"
-#include "core/ThreadBlocks.hpp"
 
 #include "SurgeFront.hpp"
 
@@ -44,13 +43,7 @@ void ColumnHeight::writeRow(const FluidSystem<Dim>& s)
         const Real band = SurgeFront::lengthOrSpacings(band_, 2.0, s.dx, name(), "band");
         const Real offset = SurgeFront::lengthOrSpacings(frontOffset_, 0.5, s.dx, name(), "frontOffset");
         const Real splash = SurgeFront::lengthOrSpacings(splashDistance_, 2.0, s.dx, name(), "splashDistance");
-        const auto& x = s.fluid.position;
-        const Index n = Index(x.size());
-        std::vector<char> inBand(x.size());
-        // Every step, so in parallel like the search in outermost.
-#pragma omp parallel for schedule(static) if (n >= parallelThreshold)
-        for (Index i = 0; i < n; ++i) inBand[std::size_t(i)] = x[std::size_t(i)][0] < wallPosition_ + band;
-        const Real top = SurgeFront::outermost<Dim>(x, Dim - 1, inBand, splash);
+        const Real top = SurgeFront::outermost<Dim>(s.fluid.position, Dim - 1, wallPosition_ + band, splash);
         const Real height = top - floorPosition_ + offset;
         const Real g = s.gravity.norm();
         file_->write(s.time, {height, s.time * std::sqrt(g / a_), height / H0_});

@@ -53,7 +53,7 @@ bool outer(const Candidate& a, const Candidate& b) { return a.x > b.x || (a.x ==
 // The `count` outermost candidates (outermost first) that come after `after` (if given), by a
 // parallel scan: each thread keeps its own `count` outermost, and the lists are merged.
 template <int Dim>
-std::vector<Candidate> outermostAfter(const std::vector<Vec<Dim>>& x, int axis, const std::vector<char>& candidate,
+std::vector<Candidate> outermostAfter(const std::vector<Vec<Dim>>& x, int axis, Real below,
                                       const Candidate* after, std::size_t count)
 {
     const Index n = Index(x.size());
@@ -64,7 +64,7 @@ std::vector<Candidate> outermostAfter(const std::vector<Vec<Dim>>& x, int axis, 
 #pragma omp for schedule(static) nowait
         for (Index k = 0; k < n; ++k) {
             const std::size_t i = std::size_t(k);
-            if (!candidate.empty() && !candidate[i]) continue;
+            if (!(x[i][0] < below)) continue;
             const Candidate c{x[i][axis], std::int32_t(i)};
             if (!std::isfinite(c.x) || (after && !outer(*after, c))) continue;
             if (mine.size() == count && !outer(c, mine.back())) continue;
@@ -104,8 +104,7 @@ std::vector<char> attached(const std::vector<Vec<Dim>>& x, const std::vector<Can
 } // namespace
 
 template <int Dim>
-Real SurgeFront::outermost(const std::vector<Vec<Dim>>& x, int axis,
-                           const std::vector<char>& candidate, Real splashDistance)
+Real SurgeFront::outermost(const std::vector<Vec<Dim>>& x, int axis, Real below, Real splashDistance)
 {
     // Candidates from the outermost inwards; an isolated one (no other particle within
     // splashDistance) is a splash. They are found and tested in batches of 1, 2, 4, ... by
@@ -115,7 +114,7 @@ Real SurgeFront::outermost(const std::vector<Vec<Dim>>& x, int axis,
     std::vector<Candidate> batch;
     for (std::size_t count = 1;; count *= 2) {
         const Candidate* after = batch.empty() ? nullptr : &batch.back();
-        std::vector<Candidate> next = outermostAfter<Dim>(x, axis, candidate, after, count);
+        std::vector<Candidate> next = outermostAfter<Dim>(x, axis, below, after, count);
         if (next.empty()) break;
         if (!(splashDistance > 0.0)) return next.front().x;
         const std::vector<char> near = attached<Dim>(x, next, d2);
@@ -133,14 +132,13 @@ void SurgeFront::writeRow(const FluidSystem<Dim>& s)
 {
     const Real offset = lengthOrSpacings(frontOffset_, 0.5, s.dx, name(), "frontOffset");
     const Real splash = lengthOrSpacings(splashDistance_, 2.0, s.dx, name(), "splashDistance");
-    const Real xFront = outermost<Dim>(s.fluid.position, 0, {}, splash) - wallPosition_ + offset;
+    const Real xFront = outermost<Dim>(s.fluid.position, 0, std::numeric_limits<Real>::infinity(), splash) - wallPosition_ + offset;
     const Real g = s.gravity.norm();
     file_->write(s.time, {xFront, s.time * std::sqrt(2.0 * g / L_), xFront / L_});
 }
 
 #define SPH_SURGE_FRONT_INSTANTIATE(D)                                                          \
-    template Real SurgeFront::outermost<D>(const std::vector<Vec<D>>&, int,                     \
-                                           const std::vector<char>&, Real);                     \
+    template Real SurgeFront::outermost<D>(const std::vector<Vec<D>>&, int, Real, Real);         \
     template void SurgeFront::writeRow<D>(const FluidSystem<D>&);
 SPH_SURGE_FRONT_INSTANTIATE(1)
 SPH_SURGE_FRONT_INSTANTIATE(2)

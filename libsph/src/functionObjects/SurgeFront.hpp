@@ -40,12 +40,12 @@ public:
     template <int Dim>
     void writeRow(const FluidSystem<Dim>& s);
 
-    // The largest coordinate `axis` of the positions x[i] with candidate[i] != 0 (every i if
-    // candidate is empty), skipping particles with no other point of x closer than splashDistance
-    // (none skipped if it is 0); NaN if none is left. Shared with columnHeight.
+    // The largest coordinate `axis` of the positions x[i] with x[i][0] < below (every i if below
+    // is +infinity), skipping particles with no other point of x closer than splashDistance
+    // (none skipped if it is 0); NaN if none is left. Shared with columnHeight (its band at the
+    // wall is the bound, tested in the scan instead of a mask built by a pass of its own).
     template <int Dim>
-    static Real outermost(const std::vector<Vec<Dim>>& x, int axis,
-                          const std::vector<char>& candidate, Real splashDistance);
+    static Real outermost(const std::vector<Vec<Dim>>& x, int axis, Real below, Real splashDistance);
 
 private:
     Real L_;
