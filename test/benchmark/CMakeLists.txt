@@ -16,3 +16,9 @@ find_package(OpenMP REQUIRED)
 add_executable(sphThreadCapacity threadCapacity.cpp)
 target_link_libraries(sphThreadCapacity PRIVATE OpenMP::OpenMP_CXX)
 target_compile_options(sphThreadCapacity PRIVATE -Wall -Wextra)
+
+# Per-region OpenMP timing, preloaded into a run by etc/scripts/ompRegionTimes.py.
+add_library(sphOmpRegionTimes MODULE ompRegionTimes.cpp)
+target_link_libraries(sphOmpRegionTimes PRIVATE OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+target_compile_options(sphOmpRegionTimes PRIVATE -Wall -Wextra)
+set_target_properties(sphOmpRegionTimes PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
