@@ -116,6 +116,34 @@ void dispatchGradient(int mode, F&& f)
     else f(std::integral_constant<int, 0>{});
 }
 
+// Targets per block in the pair-building loops: a block's pairs (~25 a target) stay in cache
+// between the passes over them (the fill, the batched kernel call, the sums).
+constexpr Index pairBlock = 64;
+
+// body(i0, i1, k0, k1, a, b) for the targets of a pair list (CSR offsets) in blocks of pairBlock:
+// targets [i0, i1) with pairs [k0, k1), OpenMP over the blocks; a and b are the thread's scratch
+// arrays, sized k1 - k0 and kept between its blocks, for values that live only as long as the
+// block (distances, kernel values). The blocks do not depend on the thread count.
+template <class Body>
+void forPairBlocks(const std::vector<Index>& offsets, const Body& body)
+{
+    const Index targets = offsets.empty() ? 0 : Index(offsets.size()) - 1;
+    const Index blocks = (targets + pairBlock - 1) / pairBlock;
+#pragma omp parallel if (targets >= parallelThreshold)
+    {
+        std::vector<Real> a, b;
+#pragma omp for schedule(static)
+        for (Index block = 0; block < blocks; ++block) {
+            const std::size_t i0 = std::size_t(block * pairBlock);
+            const std::size_t i1 = std::size_t(std::min(targets, (block + 1) * pairBlock));
+            const std::size_t k0 = std::size_t(offsets[i0]), k1 = std::size_t(offsets[i1]);
+            a.resize(k1 - k0);
+            b.resize(k1 - k0);
+            body(i0, i1, k0, k1, a, b);
+        }
+    }
+}
+
 } // namespace
 
 template <int Dim>
@@ -434,34 +462,22 @@ void WcsphSolver<Dim>::wallPressure()
     //   p_w = (sum_f p_f W_wf + g . sum_f rho_f (x_w - x_f) W_wf) / sum_f W_wf,
     // rho_w from the inverse equation of state; no-slip velocity -sum_f v_f W_wf / sum_f W_wf.
     const auto& w = s_.wall;
-    const std::size_t nw = w.size();
-    const Index nwi = Index(nw);
     const Vec<Dim> g = s_.gravity;
     // Distances, kernel and sums in one parallel region, a block of wall targets at a time (one
-    // batched kernel call per block, the block's distances and W in a scratch array of the
-    // thread), as in buildPairs.
-    const Index blocks = (nwi + pairBlock - 1) / pairBlock;
-#pragma omp parallel if (nwi >= parallelThreshold)
-    {
-        std::vector<Real> r, W;
-#pragma omp for schedule(static)
-        for (Index b = 0; b < blocks; ++b) {
-            const std::size_t i0 = std::size_t(b * pairBlock), i1 = std::size_t(std::min(nwi, (b + 1) * pairBlock));
-            const std::size_t k0 = std::size_t(wallList_.offsets[i0]), k1 = std::size_t(wallList_.offsets[i1]);
-            r.resize(k1 - k0);
-            W.resize(k1 - k0);
-            for (std::size_t iw = i0; iw < i1; ++iw) {
-                const Vec<Dim> xw = w.position[iw];
-                for (Index k = wallList_.offsets[iw]; k < wallList_.offsets[iw + 1]; ++k) {
-                    const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
-                    // Fluid sources only; candidates beyond the radius (the skin) get W = 0.
-                    r[std::size_t(k) - k0] = (xw - x_[j]).norm();
-                }
+    // batched kernel call per block), as in buildPairs.
+    forPairBlocks(wallList_.offsets, [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1,
+                                         std::vector<Real>& r, std::vector<Real>& W) {
+        for (std::size_t iw = i0; iw < i1; ++iw) {
+            const Vec<Dim> xw = w.position[iw];
+            for (Index k = wallList_.offsets[iw]; k < wallList_.offsets[iw + 1]; ++k) {
+                const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
+                // Fluid sources only; candidates beyond the radius (the skin) get W = 0.
+                r[std::size_t(k) - k0] = (xw - x_[j]).norm();
             }
-            kernel_->evaluateUniform(k1 - k0, r.data(), h_, W.data(), nullptr);
-            for (std::size_t iw = i0; iw < i1; ++iw) wallSource(iw, g, W.data(), k0);
         }
-    }
+        kernel_->evaluateUniform(k1 - k0, r.data(), h_, W.data(), nullptr);
+        for (std::size_t iw = i0; iw < i1; ++iw) wallSource(iw, g, W.data(), k0);
+    });
 }
 
 // Wall particle iw's pressure, density and velocity from its fluid neighbours; pairW[k - first]
@@ -549,53 +565,43 @@ void WcsphSolver<Dim>::buildPairs()
     // The fill, the kernel and the sums in one parallel region, a block of targets at a time:
     // one batched kernel call per block, and the block's pairs are still in cache for the sums.
     // (As three regions of their own they cost two more fork/joins a step, and the pair arrays
-    // went through memory three times.) The distances and W' live only as long as their block,
-    // in a scratch array of the thread. The blocks do not depend on the thread count.
-    const Index blocks = (nfi + pairBlock - 1) / pairBlock;
-#pragma omp parallel if (nfi >= parallelThreshold)
-    {
-        std::vector<Real> r, dWdr;
-#pragma omp for schedule(static)
-        for (Index b = 0; b < blocks; ++b) {
-            const std::size_t i0 = std::size_t(b * pairBlock), i1 = std::size_t(std::min(nfi, (b + 1) * pairBlock));
-            const std::size_t k0 = std::size_t(offsets[i0]), k1 = std::size_t(offsets[i1]);
-            r.resize(k1 - k0);
-            dWdr.resize(k1 - k0);
-            for (std::size_t ii = i0; ii < i1; ++ii) {
-                const Vec<Dim> xi = x_[ii];
-                pairs_.self[ii] = -1;
-                std::size_t kk = std::size_t(offsets[ii]);
-                for (Index c = verletFluid_.offsets[ii]; c < verletFluid_.offsets[ii + 1]; ++c) {
-                    const std::int32_t jj = verletFluid_.neighbours[std::size_t(c)];
-                    const std::size_t j = std::size_t(jj);
-                    const Vec<Dim> d = x_[j] - xi;
-                    const Real r2 = d.squaredNorm();
-                    if (!(r2 < radius2)) continue;
-                    fluidList_.neighbours[kk] = jj;
-                    pairs_.dx[kk] = d;
-                    pairs_.V[kk] = m_[j] / rho_[j];
-                    r[kk - k0] = std::sqrt(r2);
-                    if (j == ii) pairs_.self[ii] = Index(kk);
-                    ++kk;
-                }
-            }
-            kernel_->evaluateUniform(k1 - k0, r.data(), h_, pairs_.W.data() + k0, dWdr.data());
-            for (std::size_t ii = i0; ii < i1; ++ii) {
-                Real sum = 0.0;
-                PairMoments<Dim> m;
-                for (Index k = offsets[ii]; k < offsets[ii + 1]; ++k) {
-                    const std::size_t kk = std::size_t(k);
-                    const Real rk = r[kk - k0];
-                    pairs_.gradW[kk] = rk > 0 ? Vec<Dim>((-dWdr[kk - k0] / rk) * pairs_.dx[kk]) : Vec<Dim>::Zero();
-                    sum += pairs_.W[kk] * pairs_.V[kk];
-                    if (moments) m.add(pairs_.W[kk], pairs_.V[kk], pairs_.gradW[kk], pairs_.dx[kk]);
-                }
-                kernelSum[ii] = sum;
-                neighbours[ii] = int(offsets[ii + 1] - offsets[ii]);
-                if (moments) pairs_.moments[ii] = m;
+    // went through memory three times.) The distances and W' live only as long as their block.
+    forPairBlocks(offsets, [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1,
+                               std::vector<Real>& r, std::vector<Real>& dWdr) {
+        for (std::size_t ii = i0; ii < i1; ++ii) {
+            const Vec<Dim> xi = x_[ii];
+            pairs_.self[ii] = -1;
+            std::size_t kk = std::size_t(offsets[ii]);
+            for (Index c = verletFluid_.offsets[ii]; c < verletFluid_.offsets[ii + 1]; ++c) {
+                const std::int32_t jj = verletFluid_.neighbours[std::size_t(c)];
+                const std::size_t j = std::size_t(jj);
+                const Vec<Dim> d = x_[j] - xi;
+                const Real r2 = d.squaredNorm();
+                if (!(r2 < radius2)) continue;
+                fluidList_.neighbours[kk] = jj;
+                pairs_.dx[kk] = d;
+                pairs_.V[kk] = m_[j] / rho_[j];
+                r[kk - k0] = std::sqrt(r2);
+                if (j == ii) pairs_.self[ii] = Index(kk);
+                ++kk;
             }
         }
-    }
+        kernel_->evaluateUniform(k1 - k0, r.data(), h_, pairs_.W.data() + k0, dWdr.data());
+        for (std::size_t ii = i0; ii < i1; ++ii) {
+            Real sum = 0.0;
+            PairMoments<Dim> m;
+            for (Index k = offsets[ii]; k < offsets[ii + 1]; ++k) {
+                const std::size_t kk = std::size_t(k);
+                const Real rk = r[kk - k0];
+                pairs_.gradW[kk] = rk > 0 ? Vec<Dim>((-dWdr[kk - k0] / rk) * pairs_.dx[kk]) : Vec<Dim>::Zero();
+                sum += pairs_.W[kk] * pairs_.V[kk];
+                if (moments) m.add(pairs_.W[kk], pairs_.V[kk], pairs_.gradW[kk], pairs_.dx[kk]);
+            }
+            kernelSum[ii] = sum;
+            neighbours[ii] = int(offsets[ii + 1] - offsets[ii]);
+            if (moments) pairs_.moments[ii] = m;
+        }
+    });
 }
 
 template <int Dim>

@@ -141,9 +141,6 @@ private:
     int gradientMode(bool correctedTerm) const;
     void wallPressure();
     void wallSource(std::size_t iw, const Vec<Dim>& g, const Real* pairW, std::size_t first);
-    // Targets per block in the pair-building loops: a block's pairs (~25 a target) stay in
-    // cache between the fill, the batched kernel call and the sums.
-    static constexpr Index pairBlock = 64;
     void fluidPressures(); // the fluid's pressures from its densities
     bool needsRebuild() const;
     void rebuildNeighbours();
