@@ -11,14 +11,15 @@ add_executable(sphBenchmarkCorrections correctionsBenchmark.cpp)
 target_link_libraries(sphBenchmarkCorrections PRIVATE sph::sph benchmark::benchmark)
 target_compile_options(sphBenchmarkCorrections PRIVATE -Wall -Wextra)
 
-# The machine's own thread capacity, next to every thread-scaling sample of the flow benchmarks.
-find_package(OpenMP REQUIRED)
-add_executable(sphThreadCapacity threadCapacity.cpp)
-target_link_libraries(sphThreadCapacity PRIVATE OpenMP::OpenMP_CXX)
-target_compile_options(sphThreadCapacity PRIVATE -Wall -Wextra)
+# The thread-scaling tools (etc/scripts/benchmarkDamBreak.py, etc/scripts/ompRegionTimes.py):
+# the machine's own 1 -> N thread capacity, and per-region OpenMP timing preloaded into a run.
+# Both are about threads, so they exist only in an OpenMP build (OpenMP found at the top level).
+if(SPH_WITH_OPENMP)
+    add_executable(sphThreadCapacity threadCapacity.cpp)
+    target_link_libraries(sphThreadCapacity PRIVATE OpenMP::OpenMP_CXX)
+    target_compile_options(sphThreadCapacity PRIVATE -Wall -Wextra)
 
-# Per-region OpenMP timing, preloaded into a run by etc/scripts/ompRegionTimes.py.
-add_library(sphOmpRegionTimes MODULE ompRegionTimes.cpp)
-target_link_libraries(sphOmpRegionTimes PRIVATE OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
-target_compile_options(sphOmpRegionTimes PRIVATE -Wall -Wextra)
-set_target_properties(sphOmpRegionTimes PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+    add_library(sphOmpRegionTimes MODULE ompRegionTimes.cpp)
+    target_link_libraries(sphOmpRegionTimes PRIVATE OpenMP::OpenMP_CXX ${CMAKE_DL_LIBS})
+    target_compile_options(sphOmpRegionTimes PRIVATE -Wall -Wextra)
+endif()

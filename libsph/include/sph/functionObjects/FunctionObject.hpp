@@ -5,9 +5,9 @@
 // after every step; each decides from its `writeEvery` (steps, default 1) when to write a row.
 // Models implement one template for all dimensions through FunctionObjectOf (as corrections do).
 #include "sph/core/Dictionary.hpp"
-#include "sph/functionObjects/DataFile.hpp"
 #include "sph/core/Export.hpp"
 #include "sph/core/Registry.hpp"
+#include "sph/functionObjects/DataFile.hpp"
 #include "sph/physics/FluidSystem.hpp"
 
 #include <filesystem>
