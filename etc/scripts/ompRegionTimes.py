@@ -6,7 +6,8 @@
 Runs the command with build/lib/libsphOmpRegionTimes.so preloaded (test/benchmark/
 ompRegionTimes.cpp: built with the benchmarks) and prints, per region, the calls, the threads'
 work (summed over the threads), their waiting for each other (imbalance, late wake-ups), the
-master's fork/join time and the serial gap after the region, in ms, largest first, with the
+master's fork/join time and the serial gap after the region, in ms, largest first, then the part
+of the wait that is late starts (wake-ups) and the master's share of the work (0.5: balanced), with the
 regions named from the symbol tables (nm -C). --skip leaves out the first seconds (the first
 steps fault in every array). The command's own output goes to stdout unchanged. Example, the
 dam break restarted at 0.3 s on 2 threads:
@@ -68,13 +69,15 @@ def main():
         name = re.sub(r"\(.*\)", "", name)
         rows.append((name, int(fields[1]), *[float(x) for x in fields[2:]]))
     rows.sort(key=lambda r: -(r[3] + r[4] + r[5]))
-    print(f"{'region':72s} {'calls':>6s} {'work':>9s} {'wait':>8s} {'fork':>7s} {'gap':>7s}  (ms)")
-    for name, calls, work, wait, fork, gap in rows:
-        print(f"{name[-72:]:72s} {calls:6d} {work:9.2f} {wait:8.2f} {fork:7.2f} {gap:7.2f}")
+    print(f"{'region':72s} {'calls':>6s} {'work':>9s} {'wait':>8s} {'fork':>7s} {'gap':>7s} {'late':>7s} {'share':>6s}"
+          "  (ms)")
+    for name, calls, work, wait, fork, gap, late, share in rows:
+        print(f"{name[-72:]:72s} {calls:6d} {work:9.2f} {wait:8.2f} {fork:7.2f} {gap:7.2f} {late:7.2f} {share:6.3f}")
     if total:
-        work, wait, fork, gap = total
+        work, wait, fork, gap, late, share = total
         threads = int(os.environ.get("OMP_NUM_THREADS", "0")) or None
-        print(f"total: work {work:.1f} ms (threads summed), wait {wait:.1f}, fork/join {fork:.1f}, serial gaps {gap:.1f}")
+        print(f"total: work {work:.1f} ms (threads summed), wait {wait:.1f} (late starts {late:.1f}), fork/join {fork:.1f},"
+              f" serial gaps {gap:.1f}; the master's share of the work {share:.3f}")
         if threads:
             wall = work / threads + wait / threads + fork + gap
             print(f"about {wall:.1f} ms of wall time in regions and gaps, {100 * work / threads / wall:.1f}% of it "

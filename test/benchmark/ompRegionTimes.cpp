@@ -4,7 +4,10 @@
 // (outlined function), at exit:
 //   body   the threads' time in the region's work, summed over the threads;
 //   wait   the time threads spend waiting for the others of the team: sum over the threads of
-//          (first start - own start) + (last end - own end), i.e. imbalance and late wake-ups;
+//          (own start - first start) + (last end - own end), i.e. late wake-ups and imbalance;
+//   late   the first part of wait alone: the threads' late starts (wake-up latency);
+//   share  the master's part of the work (0.5 on 2 balanced threads): above or below is an
+//          uneven split of the work or of the CPUs' speeds;
 //   fork   the master's time from the call to the first thread's start plus from the last
 //          thread's end to the return (waking and joining the team);
 //   gap    the master's time from the region's return to the next region's call: serial code.
@@ -43,7 +46,7 @@ struct Call {
 struct Totals {
     void* body = nullptr;
     long calls = 0;
-    double work = 0, wait = 0, fork = 0, gap = 0;
+    double work = 0, wait = 0, late = 0, masterWork = 0, fork = 0, gap = 0;
 };
 
 Totals totals[maxRegions];
@@ -91,7 +94,7 @@ extern "C" void GOMP_parallel(Body body, void* data, unsigned threads, unsigned 
     previous = k;
     previousEnd = t1;
     if (k < 0) return;
-    double first = 1e300, last = 0, work = 0, wait = 0;
+    double first = 1e300, last = 0, work = 0, wait = 0, late = 0;
     for (int t = 0; t < maxThreads; ++t) {
         if (c.end[t] == 0) continue;
         first = std::min(first, c.start[t]);
@@ -99,12 +102,16 @@ extern "C" void GOMP_parallel(Body body, void* data, unsigned threads, unsigned 
         work += c.end[t] - c.start[t];
     }
     for (int t = 0; t < maxThreads; ++t) {
-        if (c.end[t] != 0) wait += (c.start[t] - first) + (last - c.end[t]);
+        if (c.end[t] == 0) continue;
+        late += c.start[t] - first;
+        wait += (c.start[t] - first) + (last - c.end[t]);
     }
     Totals& r = totals[k];
     ++r.calls;
     r.work += work;
     r.wait += wait;
+    r.late += late;
+    r.masterWork += c.end[0] - c.start[0];
     r.fork += (first - t0) + (t1 - last);
 }
 
@@ -113,8 +120,8 @@ namespace {
 // One line per region: the library file and the function's offset in it (the script names it).
 __attribute__((destructor)) void report()
 {
-    double work = 0, wait = 0, fork = 0, gap = 0;
-    std::fprintf(stderr, "sphOmpRegionTimes: region calls body_ms wait_ms fork_ms gap_ms\n");
+    double work = 0, wait = 0, late = 0, masterWork = 0, fork = 0, gap = 0;
+    std::fprintf(stderr, "sphOmpRegionTimes: region calls body_ms wait_ms fork_ms gap_ms late_ms share\n");
     for (int i = 0; i < regions; ++i) {
         const Totals& r = totals[i];
         Dl_info info{};
@@ -123,15 +130,17 @@ __attribute__((destructor)) void report()
             std::snprintf(name, sizeof name, "%s+0x%lx", info.dli_fname,
                           static_cast<unsigned long>(static_cast<char*>(r.body) - static_cast<char*>(info.dli_fbase)));
         }
-        std::fprintf(stderr, "sphOmpRegionTimes: %s %ld %.3f %.3f %.3f %.3f\n", name, r.calls, 1e3 * r.work,
-                     1e3 * r.wait, 1e3 * r.fork, 1e3 * r.gap);
+        std::fprintf(stderr, "sphOmpRegionTimes: %s %ld %.3f %.3f %.3f %.3f %.3f %.3f\n", name, r.calls, 1e3 * r.work,
+                     1e3 * r.wait, 1e3 * r.fork, 1e3 * r.gap, 1e3 * r.late, r.masterWork / std::max(r.work, 1e-300));
         work += r.work;
         wait += r.wait;
+        late += r.late;
+        masterWork += r.masterWork;
         fork += r.fork;
         gap += r.gap;
     }
-    std::fprintf(stderr, "sphOmpRegionTimes: TOTAL %d %.3f %.3f %.3f %.3f\n", regions, 1e3 * work, 1e3 * wait,
-                 1e3 * fork, 1e3 * gap);
+    std::fprintf(stderr, "sphOmpRegionTimes: TOTAL %d %.3f %.3f %.3f %.3f %.3f %.3f\n", regions, 1e3 * work, 1e3 * wait,
+                 1e3 * fork, 1e3 * gap, 1e3 * late, masterWork / std::max(work, 1e-300));
 }
 
 } // namespace

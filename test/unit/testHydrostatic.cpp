@@ -1,6 +1,8 @@
 // A water column at rest in a tank (the dam break without the dam break): after 0.5 s the
 // interior pressure must stay within 2% of rho0 g (H - y) and no particle may cross a wall, for
-// plain SPH and for the corrected schemes. Runs the real solver core on a small case.
+// plain SPH and for the corrected schemes. Runs the real solver core on a small case. And the
+// solver's state is the same to the bit on one thread and on two, whose split of every loop
+// moves with the threads' timings (ThreadBalance).
 #include "sph/case/Case.hpp"
 #include "sph/particles/ParticleGenerator.hpp"
 #include "sph/physics/WcsphSolver.hpp"
@@ -13,12 +15,16 @@
 
 #include <unistd.h>
 
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
 using namespace sph;
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path writeCase(const std::string& correction)
+fs::path writeCase(const std::string& correction, double dx = 0.025)
 {
     const fs::path dir = fs::temp_directory_path() / ("sphHydrostatic" + correction + std::to_string(::getpid()));
     fs::remove_all(dir);
@@ -31,7 +37,7 @@ fs::path writeCase(const std::string& correction)
         << "densityDiffusion { type deltaSPH; delta 0.1; }\n"
         << "artificialViscosity { alpha 0.02; }\n";
     std::ofstream(dir / "system" / "particleDict")
-        << "dimension 2; dx 0.025;\n"
+        << "dimension 2; dx " << dx << ";\n"
         << "fluid { blocks ( { min (0 0); max (0.5 0.5); } ); pressure hydrostatic; freeSurface 0.5; }\n"
         << "walls ( { type box; min (0 0); max (0.5 0.8); layers 3; open (top); } );\n";
     std::ofstream(dir / "constant" / "physicalProperties")
@@ -76,3 +82,38 @@ TEST_P(Hydrostatic, PressureStaysHydrostaticAndNoParticleCrossesAWall)
 }
 
 INSTANTIATE_TEST_SUITE_P(Corrections, Hydrostatic, ::testing::Values("none", "fpm", "kgf"));
+
+// 2500 fluid particles (above the OpenMP threshold), 0.03 s: a few hundred steps, and the
+// balanced loops re-split every step from the threads' timings.
+TEST(HydrostaticThreads, SameBitsOnOneThreadAndOnTwo)
+{
+#if defined(_OPENMP)
+    const fs::path dir = writeCase("fpm", 0.01);
+    auto run = [&](int threads) {
+        omp_set_num_threads(threads);
+        Case c(dir);
+        FluidSystem<2> s;
+        s.gravity = Vec<2>(0.0, -9.81);
+        generateParticles<2>(c.dict("system/particleDict"), c.dict("constant/physicalProperties"), s);
+        WcsphSolver<2> solver(c, s);
+        solver.initialise(false);
+        while (s.time < 0.03) solver.step(std::min(solver.stableStep().dt, 0.03 - s.time + 1e-15));
+        return s;
+    };
+    const int previous = omp_get_max_threads();
+    const FluidSystem<2> one = run(1), two = run(2);
+    omp_set_num_threads(previous);
+    ASSERT_GT(one.fluid.size(), 2000u);
+    EXPECT_GT(one.step, 100);
+    EXPECT_EQ(one.step, two.step);
+    EXPECT_EQ(one.time, two.time);
+    for (std::size_t i = 0; i < one.fluid.size(); ++i) {
+        ASSERT_EQ(one.fluid.position[i], two.fluid.position[i]) << "particle " << i;
+        ASSERT_EQ(one.fluid.velocity[i], two.fluid.velocity[i]) << "particle " << i;
+        ASSERT_EQ(one.fluid.density[i], two.fluid.density[i]) << "particle " << i;
+    }
+    fs::remove_all(dir);
+#else
+    GTEST_SKIP() << "built without OpenMP";
+#endif
+}

@@ -10,7 +10,7 @@ Cspm::Cspm(const Dictionary& dict) : CorrectionOf(dict), minRcond_(local::readMi
 template <int Dim, class Pairs, class Out>
 void Cspm::computeWeights(const PairData<Dim>& p, const Pairs& pairs, Out& w) const
 {
-    local::forEachTarget(p, [&](std::size_t i) {
+    local::forEachTarget(p, targetBalance(), [&](std::size_t i) {
         if (local::cspmWeights(p, i, pairs, minRcond_, w)) return;
         local::sphWeights(p, i, pairs, w);
         w.level[i] = 1;

@@ -10,7 +10,7 @@ Fpm::Fpm(const Dictionary& dict) : CorrectionOf(dict), minRcond_(local::readMinR
 template <int Dim, class Pairs, class Out>
 void Fpm::computeWeights(const PairData<Dim>& p, const Pairs& pairs, Out& w) const
 {
-    local::forEachTarget(p, [&](std::size_t i) {
+    local::forEachTarget(p, targetBalance(), [&](std::size_t i) {
         if (local::fpmWeights(p, i, pairs, minRcond_, w)) return;
         w.level[i] = 1;
         if (local::cspmWeights(p, i, pairs, minRcond_, w)) return;

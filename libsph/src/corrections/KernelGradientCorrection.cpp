@@ -15,7 +15,7 @@ template <int Dim, class Pairs, class Out>
 void KernelGradientCorrection::computeWeights(const PairData<Dim>& p, const Pairs& pairs,
                                               Out& w) const
 {
-    local::forEachTarget(p, [&](std::size_t i) {
+    local::forEachTarget(p, targetBalance(), [&](std::size_t i) {
         if (local::kernelGradientCorrectionWeights(p, i, pairs, minRcond_, w)) return;
         w.level[i] = 1;
         if (local::cspmWeights(p, i, pairs, minRcond_, w)) return;

@@ -62,13 +62,15 @@ inline Real readMinRcond(const Dictionary& dict)
     return 1.0 / maxCond;
 }
 
-// body(i) for every target, OpenMP over targets (each writes only its own pair range).
+// body(i) for every target, OpenMP over targets in blocks sized by `balance` (each writes only
+// its own pair range).
 template <int Dim, class Body>
-void forEachTarget(const PairData<Dim>& p, const Body& body)
+void forEachTarget(const PairData<Dim>& p, ThreadBalance& balance, const Body& body)
 {
-    const Index n = Index(p.targets());
-#pragma omp parallel for schedule(static) if (n >= parallelThreshold)
-    for (Index i = 0; i < n; ++i) body(std::size_t(i));
+    const std::size_t n = p.targets();
+    balance.run(n, Index(n) >= parallelThreshold, [&](std::size_t first, std::size_t count) {
+        for (std::size_t i = first; i < first + count; ++i) body(i);
+    });
 }
 
 // The pairs of target i: [first, last), and the self pair.

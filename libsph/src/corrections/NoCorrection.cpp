@@ -11,7 +11,7 @@ template <int Dim, class Pairs, class Out>
 void NoCorrection::computeWeights(const PairData<Dim>& p, const Pairs& pairs,
                                   Out& w) const
 {
-    local::forEachTarget(p, [&](std::size_t i) { local::sphWeights(p, i, pairs, w); });
+    local::forEachTarget(p, targetBalance(), [&](std::size_t i) { local::sphWeights(p, i, pairs, w); });
 }
 
 } // namespace sph

@@ -18,9 +18,13 @@
 namespace sph {
 
 namespace {
-// Pair loops use plain static schedules: contiguous halves of the cell-sorted particles keep
-// each thread's memory local. Measured at dx 0.01 on 2 threads (fpm, from t = 0.3 s): static
-// 2.78 M particle-steps/s, guided 2.74, static chunks of 64 2.66, dynamic chunks of 32 2.51.
+// Pair loops give each thread one contiguous block of the cell-sorted particles, which keeps its
+// memory local (at dx 0.01 on 2 threads, fpm, from t = 0.3 s: equal blocks 2.78 M
+// particle-steps/s, guided 2.74, static chunks of 64 2.66, dynamic chunks of 32 2.51). The heavy
+// ones size the blocks by the threads' timings (ThreadBalance): equal blocks left one thread
+// waiting 10-25% of the momentum and continuity passes, from the cost varying along the range
+// and from unequal vCPU speeds; balanced, 8% more particle-steps/s on 2 threads (8 interleaved
+// pairs) and the same instructions on one.
 
 void readSettings(Case& c, WcsphSettings& st, Real& rho0, Real& mu)
 {
@@ -121,27 +125,26 @@ void dispatchGradient(int mode, F&& f)
 constexpr Index pairBlock = 64;
 
 // body(i0, i1, k0, k1, a, b) for the targets of a pair list (CSR offsets) in blocks of pairBlock:
-// targets [i0, i1) with pairs [k0, k1), OpenMP over the blocks; a and b are the thread's scratch
-// arrays, sized k1 - k0 and kept between its blocks, for values that live only as long as the
-// block (distances, kernel values). The blocks do not depend on the thread count.
+// targets [i0, i1) with pairs [k0, k1), each thread a contiguous run of blocks sized by
+// `balance`; a and b are the thread's scratch arrays, sized k1 - k0 and kept between its blocks,
+// for values that live only as long as the block (distances, kernel values). The blocks do not
+// depend on the thread count.
 template <class Body>
-void forPairBlocks(const std::vector<Index>& offsets, const Body& body)
+void forPairBlocks(const std::vector<Index>& offsets, ThreadBalance& balance, const Body& body)
 {
     const Index targets = offsets.empty() ? 0 : Index(offsets.size()) - 1;
-    const Index blocks = (targets + pairBlock - 1) / pairBlock;
-#pragma omp parallel if (targets >= parallelThreshold)
-    {
+    const std::size_t blocks = std::size_t((targets + pairBlock - 1) / pairBlock);
+    balance.run(blocks, targets >= parallelThreshold, [&](std::size_t first, std::size_t count) {
         std::vector<Real> a, b;
-#pragma omp for schedule(static)
-        for (Index block = 0; block < blocks; ++block) {
-            const std::size_t i0 = std::size_t(block * pairBlock);
-            const std::size_t i1 = std::size_t(std::min(targets, (block + 1) * pairBlock));
+        for (std::size_t block = first; block < first + count; ++block) {
+            const std::size_t i0 = block * std::size_t(pairBlock);
+            const std::size_t i1 = std::min(std::size_t(targets), i0 + std::size_t(pairBlock));
             const std::size_t k0 = std::size_t(offsets[i0]), k1 = std::size_t(offsets[i1]);
             a.resize(k1 - k0);
             b.resize(k1 - k0);
             body(i0, i1, k0, k1, a, b);
         }
-    }
+    });
 }
 
 } // namespace
@@ -465,7 +468,7 @@ void WcsphSolver<Dim>::wallPressure()
     const Vec<Dim> g = s_.gravity;
     // Distances, kernel and sums in one parallel region, a block of wall targets at a time (one
     // batched kernel call per block), as in buildPairs.
-    forPairBlocks(wallList_.offsets, [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1,
+    forPairBlocks(wallList_.offsets, wallBalance_, [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1,
                                          std::vector<Real>& r, std::vector<Real>& W) {
         for (std::size_t iw = i0; iw < i1; ++iw) {
             const Vec<Dim> xw = w.position[iw];
@@ -566,7 +569,7 @@ void WcsphSolver<Dim>::buildPairs()
     // one batched kernel call per block, and the block's pairs are still in cache for the sums.
     // (As three regions of their own they cost two more fork/joins a step, and the pair arrays
     // went through memory three times.) The distances and W' live only as long as their block.
-    forPairBlocks(offsets, [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1,
+    forPairBlocks(offsets, fillBalance_, [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1,
                                std::vector<Real>& r, std::vector<Real>& dWdr) {
         for (std::size_t ii = i0; ii < i1; ++ii) {
             const Vec<Dim> xi = x_[ii];
@@ -652,59 +655,63 @@ void WcsphSolver<Dim>::momentumPass()
         if (moments) sum.template tail<Dim>() += (df * wv) * d;
     };
 
-#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
-    for (Index i = 0; i < nfi; ++i) {
-        const std::size_t ii = std::size_t(i);
-        const Real rhoi = rho_[ii], pi = p_[ii];
-        const Real pOverRho2 = pi / (rhoi * rhoi);
-        const Vec<Dim> vi = v_[ii];
-        Vec<Dim> a = Vec<Dim>::Zero(), gradP = Vec<Dim>::Zero(), gradRho = Vec<Dim>::Zero();
-        typename Ops::Sums sumRho = Ops::Sums::Zero(), sumP = Ops::Sums::Zero();
-        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
-            const std::size_t kk = std::size_t(k);
-            const std::size_t j = std::size_t(list.neighbours[kk]);
-            if (j == ii) continue;
-            const Vec<Dim> gw = gradW[kk];
-            const Real rhoj = rho_[j], mj = m_[j];
-            // delta-SPH's renormalised density gradient, sum_j B_ij (rho_j - rho_i).
-            if constexpr (DensityGradient) {
-                if constexpr (Grad == Operators) addSums(sumRho, rhoj - rhoi, W[kk] * V[kk], V[kk] * gw, dx[kk]);
-                else gradRho += (rhoj - rhoi) * gradientWeight<Grad>(kk);
-            }
-            if (operatorP) addSums(sumP, p_[j] - pi, W[kk] * V[kk], V[kk] * gw, dx[kk]);
-            else if (correctedP) gradP += (p_[j] - pi) * weights_.b[kk];
-            else a -= (mj * (pOverRho2 + p_[j] / (rhoj * rhoj))) * gw;
-            if constexpr (Artificial || Laminar) {
-                const Vec<Dim> d = dx[kk]; // x_j - x_i
-                Vec<Dim> vj = v_[j];
-                if constexpr (Walls) {
-                    if (j >= nf) vj = wallVisc[j - nf];
+#pragma omp parallel if (nfi >= parallelThreshold)
+    {
+        const ThreadBalance::Block block = momentumBalance_.begin(nf);
+        for (std::size_t ii = block.first; ii < block.last; ++ii) {
+            const Real rhoi = rho_[ii], pi = p_[ii];
+            const Real pOverRho2 = pi / (rhoi * rhoi);
+            const Vec<Dim> vi = v_[ii];
+            Vec<Dim> a = Vec<Dim>::Zero(), gradP = Vec<Dim>::Zero(), gradRho = Vec<Dim>::Zero();
+            typename Ops::Sums sumRho = Ops::Sums::Zero(), sumP = Ops::Sums::Zero();
+            for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+                const std::size_t kk = std::size_t(k);
+                const std::size_t j = std::size_t(list.neighbours[kk]);
+                if (j == ii) continue;
+                const Vec<Dim> gw = gradW[kk];
+                const Real rhoj = rho_[j], mj = m_[j];
+                // delta-SPH's renormalised density gradient, sum_j B_ij (rho_j - rho_i).
+                if constexpr (DensityGradient) {
+                    if constexpr (Grad == Operators) addSums(sumRho, rhoj - rhoi, W[kk] * V[kk], V[kk] * gw, dx[kk]);
+                    else gradRho += (rhoj - rhoi) * gradientWeight<Grad>(kk);
                 }
-                const Vec<Dim> vij = vi - vj;
-                const Real r2 = d.squaredNorm();
-                const Real xv = -vij.dot(d); // x_ij . v_ij
-                if constexpr (Artificial) {
-                    if (xv < 0) { // Monaghan (1992), approaching pairs only
-                        const Real muij = h * xv / (r2 + eta2);
-                        const Real piij = -alpha * c0 * muij / (0.5 * (rhoi + rhoj));
-                        a -= (mj * piij) * gw;
+                if (operatorP) addSums(sumP, p_[j] - pi, W[kk] * V[kk], V[kk] * gw, dx[kk]);
+                else if (correctedP) gradP += (p_[j] - pi) * weights_.b[kk];
+                else a -= (mj * (pOverRho2 + p_[j] / (rhoj * rhoj))) * gw;
+                if constexpr (Artificial || Laminar) {
+                    const Vec<Dim> d = dx[kk]; // x_j - x_i
+                    Vec<Dim> vj = v_[j];
+                    if constexpr (Walls) {
+                        if (j >= nf) vj = wallVisc[j - nf];
+                    }
+                    const Vec<Dim> vij = vi - vj;
+                    const Real r2 = d.squaredNorm();
+                    const Real xv = -vij.dot(d); // x_ij . v_ij
+                    if constexpr (Artificial) {
+                        if (xv < 0) { // Monaghan (1992), approaching pairs only
+                            const Real muij = h * xv / (r2 + eta2);
+                            const Real piij = -alpha * c0 * muij / (0.5 * (rhoi + rhoj));
+                            a -= (mj * piij) * gw;
+                        }
+                    }
+                    if constexpr (Laminar) {
+                        // Morris et al. (1997): sum_j m_j (mu_i + mu_j)/(rho_i rho_j) x_ij.gradW/(r^2 + eta^2) v_ij
+                        a += (mj * twoMu / (rhoi * rhoj) * (-d.dot(gw)) / (r2 + eta2)) * vij;
                     }
                 }
-                if constexpr (Laminar) {
-                    // Morris et al. (1997): sum_j m_j (mu_i + mu_j)/(rho_i rho_j) x_ij.gradW/(r^2 + eta^2) v_ij
-                    a += (mj * twoMu / (rhoi * rhoj) * (-d.dot(gw)) / (r2 + eta2)) * vij;
-                }
+            }
+            if (operatorP) gradP = ops_.G[ii] * sumP;
+            if (correctedP) a -= gradP / rhoi;
+            if constexpr (Gravity) a += g;
+            acc[ii] = a;
+            if constexpr (DensityGradient) {
+                if constexpr (Grad == Operators) gradRho = ops_.G[ii] * sumRho;
+                gradRho_[ii] = gradRho;
             }
         }
-        if (operatorP) gradP = ops_.G[ii] * sumP;
-        if (correctedP) a -= gradP / rhoi;
-        if constexpr (Gravity) a += g;
-        acc[ii] = a;
-        if constexpr (DensityGradient) {
-            if constexpr (Grad == Operators) gradRho = ops_.G[ii] * sumRho;
-            gradRho_[ii] = gradRho;
-        }
+        momentumBalance_.end(block);
     }
+    momentumBalance_.update();
 }
 
 template <int Dim>
@@ -726,38 +733,42 @@ void WcsphSolver<Dim>::continuityPass()
     using SumsOfVelocity = Eigen::Matrix<Real, Ops::columns, Dim>;
     const auto& W = pairs_.W;
 
-#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
-    for (Index i = 0; i < nfi; ++i) {
-        const std::size_t ii = std::size_t(i);
-        const Real rhoi = rho_[ii];
-        const Vec<Dim> vi = v_[ii];
-        Real divV = 0.0, diffusion = 0.0;
-        SumsOfVelocity sumV = SumsOfVelocity::Zero(); // operators: the pair sums of each v component
-        for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
-            const std::size_t kk = std::size_t(k);
-            const std::size_t j = std::size_t(list.neighbours[kk]);
-            if (j == ii) continue;
-            if constexpr (Grad == Operators) {
-                const Vec<Dim> dv = v_[j] - vi;
-                const Real wv = W[kk] * V[kk];
-                sumV.row(0) += wv * dv.transpose();
-                sumV.template middleRows<Dim>(1).noalias() += (V[kk] * gradW[kk]) * dv.transpose();
-                if (momentSums_) sumV.template bottomRows<Dim>().noalias() += (wv * dx[kk]) * dv.transpose();
-            } else {
-                divV += gradientWeight<Grad>(kk).dot(v_[j] - vi);
-            }
-            if constexpr (Diffusion) {
-                if (!Walls || j < nf) { // density diffusion between fluid particles only
-                    const Vec<Dim> d = dx[kk];
-                    Vec<Dim> psi = (2.0 * (rho_[j] - rhoi) / (d.squaredNorm() + eta2)) * d;
-                    if (deltaSph) psi -= gradRho_[ii] + gradRho_[j];
-                    diffusion += V[kk] * psi.dot(gradW[kk]);
+#pragma omp parallel if (nfi >= parallelThreshold)
+    {
+        const ThreadBalance::Block block = continuityBalance_.begin(nf);
+        for (std::size_t ii = block.first; ii < block.last; ++ii) {
+            const Real rhoi = rho_[ii];
+            const Vec<Dim> vi = v_[ii];
+            Real divV = 0.0, diffusion = 0.0;
+            SumsOfVelocity sumV = SumsOfVelocity::Zero(); // operators: the pair sums of each v component
+            for (Index k = list.offsets[ii]; k < list.offsets[ii + 1]; ++k) {
+                const std::size_t kk = std::size_t(k);
+                const std::size_t j = std::size_t(list.neighbours[kk]);
+                if (j == ii) continue;
+                if constexpr (Grad == Operators) {
+                    const Vec<Dim> dv = v_[j] - vi;
+                    const Real wv = W[kk] * V[kk];
+                    sumV.row(0) += wv * dv.transpose();
+                    sumV.template middleRows<Dim>(1).noalias() += (V[kk] * gradW[kk]) * dv.transpose();
+                    if (momentSums_) sumV.template bottomRows<Dim>().noalias() += (wv * dx[kk]) * dv.transpose();
+                } else {
+                    divV += gradientWeight<Grad>(kk).dot(v_[j] - vi);
+                }
+                if constexpr (Diffusion) {
+                    if (!Walls || j < nf) { // density diffusion between fluid particles only
+                        const Vec<Dim> d = dx[kk];
+                        Vec<Dim> psi = (2.0 * (rho_[j] - rhoi) / (d.squaredNorm() + eta2)) * d;
+                        if (deltaSph) psi -= gradRho_[ii] + gradRho_[j];
+                        diffusion += V[kk] * psi.dot(gradW[kk]);
+                    }
                 }
             }
+            if constexpr (Grad == Operators) divV = (ops_.G[ii] * sumV).trace(); // sum_a d v_a / d x_a
+            drhoOut[ii] = -rhoi * divV + (Diffusion ? diffusionCoefficient * diffusion : 0.0);
         }
-        if constexpr (Grad == Operators) divV = (ops_.G[ii] * sumV).trace(); // sum_a d v_a / d x_a
-        drhoOut[ii] = -rhoi * divV + (Diffusion ? diffusionCoefficient * diffusion : 0.0);
+        continuityBalance_.end(block);
     }
+    continuityBalance_.update();
 }
 
 template class WcsphSolver<1>;

@@ -27,6 +27,7 @@
 #include "sph/core/Dictionary.hpp"
 #include "sph/core/Export.hpp"
 #include "sph/core/Registry.hpp"
+#include "sph/core/ThreadBalance.hpp"
 #include "sph/corrections/PairData.hpp"
 
 #include <memory>
@@ -82,6 +83,10 @@ protected:
                     p.self.size(), p.dx.size(), p.W.size(), p.gradW.size(), p.V.size(),
                     keep ? keep->size() : p.pairs(), p.moments.empty() ? p.targets() : p.moments.size()});
     }
+    // The threads' split of the model's loop over targets (ThreadBalance.hpp), learnt from the
+    // timing of the previous calls; it changes which thread computes a target, never the result.
+    // Hence mutable, and one object's compute calls are not to run concurrently.
+    ThreadBalance& targetBalance() const { return targetBalance_; }
 
 private:
     struct Sizes {
@@ -93,6 +98,7 @@ private:
     void computeFiltered(const PairData<Dim>& p, const PairMask& keep, Weights<Dim>& w) const;
 
     std::string type_;
+    mutable ThreadBalance targetBalance_;
 };
 
 namespace detail {

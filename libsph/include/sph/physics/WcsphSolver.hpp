@@ -39,6 +39,7 @@
 #include "sph/case/Case.hpp"
 #include "sph/corrections/Correction.hpp"
 #include "sph/core/Export.hpp"
+#include "sph/core/ThreadBalance.hpp"
 #include "sph/kernels/Kernel.hpp"
 #include "sph/particles/NeighbourList.hpp"
 #include "sph/physics/EquationOfState.hpp"
@@ -182,6 +183,8 @@ private:
     Weights<Dim> weights_;
     GradientOperators<Dim> ops_;
     std::vector<Vec<Dim>> gradRho_;
+    // The threads' split of each heavy loop over targets (ThreadBalance.hpp).
+    ThreadBalance fillBalance_, wallBalance_, momentumBalance_, continuityBalance_;
 };
 
 extern template class WcsphSolver<1>;
