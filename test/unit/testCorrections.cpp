@@ -259,7 +259,7 @@ TEST(CorrectionLinear, CspmAndNoneHaveTheDocumentedWeakerProperties)
     for (const auto& d : gi1) EXPECT_NEAR(d[0], 3.0, 1e-12);
 }
 
-// Above the OpenMP threshold (4096 targets or pairs): exact still, and the same bits with one
+// Above the OpenMP threshold (1024 targets): exact still, and the same bits with one
 // thread as with several (every target is computed on its own).
 TEST(CorrectionLinear, LargeSetsAreExactAndIndependentOfTheThreadCount)
 {

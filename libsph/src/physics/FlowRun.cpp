@@ -6,6 +6,7 @@
 #include "sph/case/TimeControl.hpp"
 #include "sph/case/TimeName.hpp"
 #include "sph/core/Error.hpp"
+#include "sph/core/ThreadBalance.hpp"
 #include "sph/functionObjects/FunctionObject.hpp"
 #include "sph/io/ParticleIO.hpp"
 #include "sph/io/PvdSeries.hpp"
@@ -53,11 +54,12 @@ std::string describe(const ParticleSet<Dim>& set, std::size_t i)
 }
 
 // The first guard the state violates, or nothing; `keep` receives a copy of the fluid in the
-// same parallel pass (the next step's last good state if none is violated: one pass over the
-// particles instead of a scan and a copy). The scan finds the first violating particle by
-// index, whatever the thread count; only that particle's message is built.
+// same parallel pass, split by `balance` (the next step's last good state if none is violated:
+// one pass over the particles instead of a scan and a copy). The scan finds the first violating
+// particle by index, whatever the thread count and split; only that particle's message is built.
 template <int Dim>
-std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphSettings& st, ParticleSet<Dim>& keep)
+std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphSettings& st, ParticleSet<Dim>& keep,
+                                         ThreadBalance& balance)
 {
     const auto& f = s.fluid;
     const auto& neighbours = f.integer("neighbours");
@@ -83,7 +85,7 @@ std::optional<std::string> violatedGuard(const FluidSystem<Dim>& s, const WcsphS
     std::size_t first = n;
     const bool copied = !keep.sameLayout(f);
     if (copied) keep = f; // the first steps, a new field: copy the layout too
-    inThreadBlocks(n, parallelThreshold, [&](std::size_t begin, std::size_t count) {
+    balance.run(n, Index(n) >= parallelThreshold, [&](std::size_t begin, std::size_t count) {
         if (!copied) keep.copyRange(f, begin, begin + count);
         std::size_t k = begin;
         while (k < begin + count && finite(k) && !outsideBand(k) && !outsideDomain(k)) ++k;
@@ -194,6 +196,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     // that becomes it when the step passes them (swapped, not copied again).
     ParticleSet<Dim> lastGood = s.fluid, next;
     Real lastGoodTime = s.time;
+    ThreadBalance guardBalance;
     while (s.time < time.endTime() - 1e-12 * time.writeInterval()) {
         StepReport rep = solver.stableStep();
         Real target = 0.0;
@@ -212,7 +215,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         if (landed) s.time = target; // output times come from the write index, not the sum of steps
         ++summary.steps;
         summary.interactions += Real(solver.pairs());
-        if (auto bad = violatedGuard(s, solver.settings(), next)) {
+        if (auto bad = violatedGuard(s, solver.settings(), next, guardBalance)) {
             const Real failed = s.time;
             s.fluid = std::move(lastGood);
             s.time = lastGoodTime;

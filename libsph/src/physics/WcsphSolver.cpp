@@ -245,29 +245,32 @@ void WcsphSolver<Dim>::step(Real dt)
     // this step searches again (one parallel region for both).
     const bool sinceSearch = xSearched_.size() == f.size();
     Real moved2 = 0.0;
-#pragma omp parallel for reduction(max : moved2) schedule(static) if (nf >= parallelThreshold)
-    for (Index i = 0; i < nf; ++i) {
-        const std::size_t k = std::size_t(i);
-        f.position[k] += half * f.velocity[k];
-        f.density[k] += half * drho[k];
-        if (sinceSearch) moved2 = std::max(moved2, (f.position[k] - xSearched_[k]).squaredNorm());
-    }
+    driftBalance_.run(f.size(), nf >= parallelThreshold, [&](std::size_t first, std::size_t count) {
+        Real m2 = 0.0;
+        for (std::size_t k = first; k < first + count; ++k) {
+            f.position[k] += half * f.velocity[k];
+            f.density[k] += half * drho[k];
+            if (sinceSearch) m2 = std::max(m2, (f.position[k] - xSearched_[k]).squaredNorm());
+        }
+#pragma omp critical(sphStepMoved)
+        moved2 = std::max(moved2, m2);
+    });
     moved2_ = sinceSearch ? moved2 : -1.0;
     prepare();
     momentum();
     auto& a = f.vector("acceleration");
     // The continuity pass reads the new velocity from v_ (the walls' part stays).
-#pragma omp parallel for schedule(static) if (nf >= parallelThreshold)
-    for (Index i = 0; i < nf; ++i) {
-        const std::size_t k = std::size_t(i);
-        f.velocity[k] += dt * a[k];
-        v_[k] = f.velocity[k];
-    }
+    kickBalance_.run(f.size(), nf >= parallelThreshold, [&](std::size_t first, std::size_t count) {
+        for (std::size_t k = first; k < first + count; ++k) {
+            f.velocity[k] += dt * a[k];
+            v_[k] = f.velocity[k];
+        }
+    });
     continuity();
     // The second half-drift, the end pressures and the maxima of |v| and |a| that the next
     // stableStep() needs, in one parallel region.
     Real vmax2 = 0.0, amax2 = 0.0;
-    inThreadBlocks(f.size(), parallelThreshold, [&](std::size_t first, std::size_t count) {
+    endBalance_.run(f.size(), nf >= parallelThreshold, [&](std::size_t first, std::size_t count) {
         Real v2 = 0.0, a2 = 0.0;
         for (std::size_t k = first; k < first + count; ++k) {
             f.density[k] += half * drho[k];
@@ -314,7 +317,7 @@ void WcsphSolver<Dim>::prepare()
     v_.resize(n);
     // The pressures and the fluid's part of the source arrays, in one parallel region
     // (wallPressure fills the rest; a search has copied the positions).
-    inThreadBlocks(nf, parallelThreshold, [&](std::size_t first, std::size_t count) {
+    sourceBalance_.run(nf, Index(nf) >= parallelThreshold, [&](std::size_t first, std::size_t count) {
         eos_->pressures(count, f.density.data() + first, f.pressure.data() + first);
         for (std::size_t k = first; k < first + count; ++k) {
             if (!searched) x_[k] = f.position[k];
@@ -533,17 +536,21 @@ void WcsphSolver<Dim>::buildPairs()
     offsets.resize(nf + 1);
     offsets[0] = 0;
     pairs_.x.resize(nf);
-#pragma omp parallel for schedule(static) if (nfi >= parallelThreshold)
-    for (Index i = 0; i < nfi; ++i) {
-        const std::size_t ii = std::size_t(i);
-        const Vec<Dim> xi = x_[ii];
-        pairs_.x[ii] = xi; // the targets' positions, for the correction
-        Index count = 0;
-        for (Index k = verletFluid_.offsets[ii]; k < verletFluid_.offsets[ii + 1]; ++k) {
-            count += (x_[std::size_t(verletFluid_.neighbours[std::size_t(k)])] - xi).squaredNorm() < radius2;
+#pragma omp parallel if (nfi >= parallelThreshold)
+    {
+        const ThreadBalance::Block block = countBalance_.begin(nf);
+        for (std::size_t ii = block.first; ii < block.last; ++ii) {
+            const Vec<Dim> xi = x_[ii];
+            pairs_.x[ii] = xi; // the targets' positions, for the correction
+            Index count = 0;
+            for (Index k = verletFluid_.offsets[ii]; k < verletFluid_.offsets[ii + 1]; ++k) {
+                count += (x_[std::size_t(verletFluid_.neighbours[std::size_t(k)])] - xi).squaredNorm() < radius2;
+            }
+            offsets[ii + 1] = count;
         }
-        offsets[ii + 1] = count;
+        countBalance_.end(block);
     }
+    countBalance_.update();
     for (std::size_t i = 0; i < nf; ++i) offsets[i + 1] += offsets[i];
     const std::size_t np = std::size_t(offsets[nf]);
     fluidList_.neighbours.resize(np);

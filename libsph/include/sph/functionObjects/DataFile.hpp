@@ -49,6 +49,7 @@ private:
     std::filesystem::path path_;
     std::vector<std::string> columns_;
     std::ofstream out_;
+    std::string row_; // the row being formatted, kept for its capacity
     std::chrono::steady_clock::time_point flushed_ = std::chrono::steady_clock::now();
 };
 

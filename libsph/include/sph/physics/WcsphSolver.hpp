@@ -183,8 +183,9 @@ private:
     Weights<Dim> weights_;
     GradientOperators<Dim> ops_;
     std::vector<Vec<Dim>> gradRho_;
-    // The threads' split of each heavy loop over targets (ThreadBalance.hpp).
-    ThreadBalance fillBalance_, wallBalance_, momentumBalance_, continuityBalance_;
+    // The threads' split of each loop over the particles (ThreadBalance.hpp).
+    ThreadBalance countBalance_, fillBalance_, wallBalance_, momentumBalance_, continuityBalance_;
+    ThreadBalance driftBalance_, sourceBalance_, kickBalance_, endBalance_;
 };
 
 extern template class WcsphSolver<1>;

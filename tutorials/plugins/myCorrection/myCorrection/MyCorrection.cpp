@@ -29,8 +29,8 @@ constexpr Real minNormalRcond = 1e-12;
 // CSPM fallback: the diagonal normalisation's largest accepted condition number (libsph's
 // default maxConditionNumber of `cspm`).
 constexpr Real cspmMaxCondition = 1e4;
-// Below a few thousand targets waking the thread team costs more than the loop (as libsph).
-constexpr Index parallelThreshold = 4096;
+// Below about a thousand targets waking the thread team costs more than the loop (as libsph).
+constexpr Index parallelThreshold = 1024;
 
 // The pair range [first, last) of target i and its self pair.
 struct Span {
@@ -190,20 +190,23 @@ template <int Dim, class Pairs>
 void RidgeFpm::computeWeights(const sph::PairData<Dim>& p, const Pairs& pairs,
                               sph::Weights<Dim>& w) const
 {
-    const Index n = Index(p.targets());
-#pragma omp parallel for schedule(static) if (n >= parallelThreshold)
-    for (Index t = 0; t < n; ++t) {
-        const std::size_t i = std::size_t(t);
-        const int level = ridgeWeights(p, i, pairs, w);
-        if (level >= 0) {
-            w.level[i] = level;
-        } else if (cspmWeights(p, i, pairs, w)) {
-            w.level[i] = 2;
-        } else {
-            w.level[i] = 3;
-            sphWeights(p, i, pairs, w);
+    // OpenMP over the targets, each thread a block sized by the base class's ThreadBalance
+    // (<sph/core/ThreadBalance.hpp>) from the previous call's timings: equal blocks leave a
+    // thread waiting when the cost varies along the particles or the CPUs differ in speed.
+    const std::size_t n = p.targets();
+    targetBalance().run(n, Index(n) >= parallelThreshold, [&](std::size_t first, std::size_t count) {
+        for (std::size_t i = first; i < first + count; ++i) {
+            const int level = ridgeWeights(p, i, pairs, w);
+            if (level >= 0) {
+                w.level[i] = level;
+            } else if (cspmWeights(p, i, pairs, w)) {
+                w.level[i] = 2;
+            } else {
+                w.level[i] = 3;
+                sphWeights(p, i, pairs, w);
+            }
         }
-    }
+    });
 }
 
 } // namespace my
