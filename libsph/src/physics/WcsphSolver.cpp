@@ -471,8 +471,9 @@ void WcsphSolver<Dim>::wallPressure()
     const Vec<Dim> g = s_.gravity;
     // Distances, kernel and sums in one parallel region, a block of wall targets at a time (one
     // batched kernel call per block), as in buildPairs.
-    forPairBlocks(wallList_.offsets, wallBalance_, [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1,
-                                         std::vector<Real>& r, std::vector<Real>& W) {
+    forPairBlocks(wallList_.offsets, wallBalance_,
+                  [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1, std::vector<Real>& r,
+                      std::vector<Real>& W) {
         for (std::size_t iw = i0; iw < i1; ++iw) {
             const Vec<Dim> xw = w.position[iw];
             for (Index k = wallList_.offsets[iw]; k < wallList_.offsets[iw + 1]; ++k) {
@@ -576,8 +577,9 @@ void WcsphSolver<Dim>::buildPairs()
     // one batched kernel call per block, and the block's pairs are still in cache for the sums.
     // (As three regions of their own they cost two more fork/joins a step, and the pair arrays
     // went through memory three times.) The distances and W' live only as long as their block.
-    forPairBlocks(offsets, fillBalance_, [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1,
-                               std::vector<Real>& r, std::vector<Real>& dWdr) {
+    forPairBlocks(offsets, fillBalance_,
+                  [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1, std::vector<Real>& r,
+                      std::vector<Real>& dWdr) {
         for (std::size_t ii = i0; ii < i1; ++ii) {
             const Vec<Dim> xi = x_[ii];
             pairs_.self[ii] = -1;
