@@ -45,6 +45,19 @@ fs::path writeCase(const std::string& correction, double dx = 0.025)
     return dir;
 }
 
+// The case's column, generated and run by the solver core (no time loop, no output) to endTime.
+FluidSystem<2> runColumn(const fs::path& dir, Real endTime)
+{
+    Case c(dir);
+    FluidSystem<2> s;
+    s.gravity = Vec<2>(0.0, -9.81);
+    generateParticles<2>(c.dict("system/particleDict"), c.dict("constant/physicalProperties"), s);
+    WcsphSolver<2> solver(c, s);
+    solver.initialise(false);
+    while (s.time < endTime) solver.step(std::min(solver.stableStep().dt, endTime - s.time + 1e-15));
+    return s;
+}
+
 class Hydrostatic : public ::testing::TestWithParam<std::string> {};
 
 } // namespace
@@ -52,13 +65,7 @@ class Hydrostatic : public ::testing::TestWithParam<std::string> {};
 TEST_P(Hydrostatic, PressureStaysHydrostaticAndNoParticleCrossesAWall)
 {
     const fs::path dir = writeCase(GetParam());
-    Case c(dir);
-    FluidSystem<2> s;
-    s.gravity = Vec<2>(0.0, -9.81);
-    generateParticles<2>(c.dict("system/particleDict"), c.dict("constant/physicalProperties"), s);
-    WcsphSolver<2> solver(c, s);
-    solver.initialise(false);
-    while (s.time < 0.5) solver.step(std::min(solver.stableStep().dt, 0.5 - s.time + 1e-15));
+    const FluidSystem<2> s = runColumn(dir, 0.5);
 
     const Real rho0 = 1000.0, g = 9.81, H = 0.5, dx = 0.025;
     std::size_t interior = 0;
@@ -91,14 +98,7 @@ TEST(HydrostaticThreads, SameBitsOnOneThreadAndOnTwo)
     const fs::path dir = writeCase("fpm", 0.01);
     auto run = [&](int threads) {
         omp_set_num_threads(threads);
-        Case c(dir);
-        FluidSystem<2> s;
-        s.gravity = Vec<2>(0.0, -9.81);
-        generateParticles<2>(c.dict("system/particleDict"), c.dict("constant/physicalProperties"), s);
-        WcsphSolver<2> solver(c, s);
-        solver.initialise(false);
-        while (s.time < 0.03) solver.step(std::min(solver.stableStep().dt, 0.03 - s.time + 1e-15));
-        return s;
+        return runColumn(dir, 0.03);
     };
     const int previous = omp_get_max_threads();
     const FluidSystem<2> one = run(1), two = run(2);

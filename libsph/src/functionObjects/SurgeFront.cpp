@@ -132,7 +132,8 @@ void SurgeFront::writeRow(const FluidSystem<Dim>& s)
 {
     const Real offset = lengthOrSpacings(frontOffset_, 0.5, s.dx, name(), "frontOffset");
     const Real splash = lengthOrSpacings(splashDistance_, 2.0, s.dx, name(), "splashDistance");
-    const Real xFront = outermost<Dim>(s.fluid.position, 0, std::numeric_limits<Real>::infinity(), splash) - wallPosition_ + offset;
+    const Real anywhere = std::numeric_limits<Real>::infinity(); // no band: every particle
+    const Real xFront = outermost<Dim>(s.fluid.position, 0, anywhere, splash) - wallPosition_ + offset;
     const Real g = s.gravity.norm();
     file_->write(s.time, {xFront, s.time * std::sqrt(2.0 * g / L_), xFront / L_});
 }
