@@ -55,10 +55,62 @@ inline void forEachWithin(const CellGrid<Dim>& grid, const Vec<Dim>* src, const 
     }
 }
 
+// The same across periodic axes: the stencil's cells wrap around (each distinct cell once, so a
+// period of fewer than three cells is scanned whole) and distances are minimum-image ones.
+template <int Dim, class Visit>
+inline void forEachWithinPeriodic(const CellGrid<Dim>& grid, const Vec<Dim>* src, const Vec<Dim>& x,
+                                  Real r2, Visit&& visit)
+{
+    const auto c = grid.coordsOf(x);
+    const auto& n = grid.dims();
+    const Periodicity<Dim>& per = grid.periodicity();
+    Index cells[Dim][3] = {};
+    int count[Dim] = {};
+    for (int d = 0; d < Dim; ++d) {
+        count[d] = 0;
+        if (per.periodic[std::size_t(d)]) {
+            if (n[d] < 3) {
+                for (Index k = 0; k < n[d]; ++k) cells[d][count[d]++] = k;
+            } else {
+                for (Index k = c[d] - 1; k <= c[d] + 1; ++k) cells[d][count[d]++] = (k + n[d]) % n[d];
+            }
+        } else {
+            for (Index k = std::max<Index>(c[d] - 1, 0); k <= std::min<Index>(c[d] + 1, n[d] - 1); ++k) {
+                cells[d][count[d]++] = k;
+            }
+            if (count[d] == 0) return; // target more than one cell away from every source
+        }
+    }
+    const Index* start = grid.cellStart().data();
+    const std::int32_t* pts = grid.points().data();
+    int pick[Dim] = {};
+    for (;;) {
+        Index cell = 0;
+        for (int d = 0; d < Dim; ++d) cell = cell * n[d] + cells[d][pick[d]];
+        for (Index k = start[cell]; k < start[cell + 1]; ++k) {
+            const std::int32_t j = pts[k];
+            if (per.minimumImage(src[j] - x).squaredNorm() < r2) visit(j);
+        }
+        int d = Dim - 1;
+        while (d >= 0 && ++pick[d] == count[d]) pick[d--] = 0;
+        if (d < 0) return;
+    }
+}
+
+// Dispatches to the stencil of the grid's kind.
+template <int Dim, class Visit>
+inline void forEachNear(const CellGrid<Dim>& grid, const Vec<Dim>* src, const Vec<Dim>& x, Real r2,
+                        Visit&& visit)
+{
+    if (grid.periodicity().any()) forEachWithinPeriodic<Dim>(grid, src, x, r2, visit);
+    else forEachWithin<Dim>(grid, src, x, r2, visit);
+}
+
 } // namespace
 
 template <int Dim>
-void CellGrid<Dim>::build(const std::vector<Vec<Dim>>& positions, Real cellSize)
+void CellGrid<Dim>::build(const std::vector<Vec<Dim>>& positions, Real cellSize,
+                          const Periodicity<Dim>& periodicity)
 {
     if (!(cellSize > 0.0) || !std::isfinite(cellSize))
         throw Error("CellGrid: the cell size must be positive and finite, got "
@@ -96,6 +148,18 @@ void CellGrid<Dim>::build(const std::vector<Vec<Dim>>& positions, Real cellSize)
     if (firstBad < np)
         throw Error("CellGrid: particle " + std::to_string(firstBad) + " has a non-finite position");
     if (np == 0) lo = hi = Vec<Dim>::Zero();
+    // Periodic axes span their period, whatever the particles do.
+    periodicity_ = periodicity;
+    for (int d = 0; d < Dim; ++d) {
+        if (!periodicity.periodic[std::size_t(d)]) continue;
+        if (!(periodicity.length[d] >= 2.0 * cellSize)) {
+            throw Error("CellGrid: the period " + std::to_string(periodicity.length[d]) + " along axis "
+                        + std::to_string(d) + " is shorter than twice the search radius "
+                        + std::to_string(cellSize) + " (a pair would interact through two images)");
+        }
+        lo[d] = periodicity.min[d];
+        hi[d] = periodicity.min[d] + periodicity.length[d];
+    }
     const Vec<Dim> extent = hi - lo;
     if (!extent.allFinite()) throw Error("CellGrid: the particles span more than a double's range");
 
@@ -114,11 +178,17 @@ void CellGrid<Dim>::build(const std::vector<Vec<Dim>>& positions, Real cellSize)
         cs *= std::max(std::pow(cells / cap, 1.0 / Dim), 1.01);
     }
     cellSize_ = cs;
-    invCellSize_ = 1.0 / cs;
     origin_ = lo;
     Index cells = np > 0 ? 1 : 0;
     for (int d = 0; d < Dim; ++d) {
-        dims_[d] = np > 0 ? Index(std::floor(extent[d] / cs)) + 1 : 0;
+        if (periodicity.periodic[std::size_t(d)]) {
+            // A whole number of cells, each at least cs wide, spans the period.
+            dims_[d] = np > 0 ? std::max<Index>(1, Index(std::floor(extent[d] / cs))) : 0;
+            invCellSize_[d] = Real(std::max<Index>(dims_[d], 1)) / extent[d];
+        } else {
+            dims_[d] = np > 0 ? Index(std::floor(extent[d] / cs)) + 1 : 0;
+            invCellSize_[d] = 1.0 / cs;
+        }
         cells *= dims_[d];
     }
 
@@ -171,7 +241,7 @@ void findNeighbours(const CellGrid<Dim>& grid, const std::vector<Vec<Dim>>& sour
 #endif
     for (Index i = 0; i < nt; ++i) {
         Index count = 0;
-        forEachWithin<Dim>(grid, src, tgt[i], r2, [&](std::int32_t) { ++count; });
+        forEachNear<Dim>(grid, src, tgt[i], r2, [&](std::int32_t) { ++count; });
         offsets[i + 1] = count;
     }
     std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
@@ -188,7 +258,7 @@ void findNeighbours(const CellGrid<Dim>& grid, const std::vector<Vec<Dim>>& sour
     for (Index i = 0; i < nt; ++i) {
         std::int32_t* const first = nbr + offsets[i];
         std::int32_t* p = first;
-        forEachWithin<Dim>(grid, src, tgt[i], r2, [&](std::int32_t j) { *p++ = j; });
+        forEachNear<Dim>(grid, src, tgt[i], r2, [&](std::int32_t j) { *p++ = j; });
         if (!std::is_sorted(first, p)) std::sort(first, p);
     }
 }

@@ -114,11 +114,18 @@ void checkCount(const Dictionary& d, const std::array<long long, Dim>& lo,
 
 // All particles generated so far, hashed by cells of size dx: the nearest particle less than dx
 // away from a point is in the 3^Dim cells around it.
+// Along periodic axes the cells tile the period (a whole number of dx) and wrap around, and
+// distances are minimum-image ones, so "closer than dx" holds across the boundary too.
 template <int Dim>
 class PointHash {
 public:
     static constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
-    explicit PointHash(Real dx) : dx_(dx) {}
+    PointHash(Real dx, const Periodicity<Dim>& periodic) : dx_(dx), periodic_(periodic)
+    {
+        for (int a = 0; a < Dim; ++a) {
+            cells_[a] = periodic.periodic[std::size_t(a)] ? std::max(1LL, std::llround(periodic.length[a] / dx)) : 0;
+        }
+    }
 
     std::size_t size() const { return points_.size(); }
     const Vec<Dim>& point(std::size_t i) const { return points_[i]; }
@@ -134,11 +141,14 @@ public:
             lo[a] = k[a] - 1;
             hi[a] = k[a] + 2;
         }
-        forEachIndex<Dim>(lo, hi, [&](const Key& c) {
+        forEachIndex<Dim>(lo, hi, [&](Key c) {
+            for (int a = 0; a < Dim; ++a) {
+                if (cells_[a] > 0) c[a] = ((c[a] % cells_[a]) + cells_[a]) % cells_[a];
+            }
             const auto it = head_.find(c);
             if (it == head_.end()) return;
             for (std::size_t j = it->second; j != none; j = next_[j]) {
-                const Real d = (points_[j] - x).norm();
+                const Real d = periodic_.minimumImage(points_[j] - x).norm();
                 if (d < best.second) best = {j, d};
             }
         });
@@ -167,11 +177,20 @@ private:
     Key key(const Vec<Dim>& x) const
     {
         Key k;
-        for (int a = 0; a < Dim; ++a) k[a] = static_cast<long long>(std::floor(x[a] / dx_));
+        for (int a = 0; a < Dim; ++a) {
+            if (cells_[a] > 0) {
+                const long long c = static_cast<long long>(std::floor((x[a] - periodic_.min[a]) / dx_));
+                k[a] = ((c % cells_[a]) + cells_[a]) % cells_[a];
+            } else {
+                k[a] = static_cast<long long>(std::floor(x[a] / dx_));
+            }
+        }
         return k;
     }
 
     Real dx_;
+    Periodicity<Dim> periodic_;
+    std::array<long long, Dim> cells_{}; // per periodic axis: cells per period (0: not periodic)
     std::vector<Vec<Dim>> points_;
     std::vector<std::size_t> next_;
     std::unordered_map<Key, std::size_t, KeyHash> head_;
@@ -221,7 +240,7 @@ struct WallBox {
 };
 
 template <int Dim>
-WallBox<Dim> readWallBox(const Dictionary& d, Real dx)
+WallBox<Dim> readWallBox(const Dictionary& d, Real dx, const Periodicity<Dim>& periodic)
 {
     WallBox<Dim> box;
     box.dict = &d;
@@ -249,6 +268,14 @@ WallBox<Dim> readWallBox(const Dictionary& d, Real dx)
         }
     }
     for (int a = 0; a < Dim; ++a) {
+        if (periodic.periodic[std::size_t(a)] && (box.closed[a][0] || box.closed[a][1])) {
+            const std::string faces = a == 0 ? "left right" : a == 1 ? "bottom top" : "back front";
+            d.error(d.found("open") ? "open" : "type",
+                    std::string("Walls on the periodic axis ") + axisName(a)
+                        + ": a periodic axis has no boundary to wall",
+                    std::string("open the box's faces along ") + axisName(a) + " (open (" + faces
+                        + ");) or remove " + axisName(a) + " from periodic");
+        }
         const Real cells = (box.hi[a] - box.lo[a]) / dx;
         box.n[a] = static_cast<long long>(std::llround(cells));
         if (std::abs(cells - Real(box.n[a])) > tol * std::max<Real>(1, cells)) {
@@ -279,7 +306,7 @@ struct Region {
 template <int Dim>
 class Generator {
 public:
-    explicit Generator(Real dx) : dx_(dx), hash_(dx) {}
+    Generator(Real dx, const Periodicity<Dim>& periodic) : dx_(dx), periodic_(periodic), hash_(dx, periodic) {}
 
     std::size_t addRegion(const std::string& kind, const Dictionary& d)
     {
@@ -289,8 +316,9 @@ public:
 
     // Adds a particle of region r unless it coincides with an earlier one of the same kind;
     // throws if it is closer than dx to any other. Returns whether it was added.
-    bool add(const Vec<Dim>& x, const Vec<Dim>& v, std::size_t r, bool wall)
+    bool add(const Vec<Dim>& position, const Vec<Dim>& v, std::size_t r, bool wall)
     {
+        const Vec<Dim> x = periodic_.wrap(position); // a region across a periodic face continues on the other side
         const auto [j, d] = hash_.nearest(x);
         if (j != PointHash<Dim>::none) {
             const bool otherWall = kind_[j];
@@ -321,6 +349,7 @@ public:
 
 private:
     Real dx_;
+    Periodicity<Dim> periodic_;
     PointHash<Dim> hash_;
     std::vector<bool> kind_;         // per hashed particle: wall?
     std::vector<std::size_t> owner_; // per hashed particle: region
@@ -392,6 +421,7 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
     const Real dx = pd.get<Real>("dx");
     if (!(dx > 0)) pd.error("dx", "The particle spacing dx must be positive", "found " + num(dx));
     const bool hasWalls = pd.found("walls");
+    const Periodicity<Dim> periodic = readPeriodicity<Dim>(pd, dx);
     const Dictionary& fluidDict = pd.subDict("fluid");
     pd.checkUnknownKeys({});
 
@@ -445,14 +475,14 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
                                         "shapes ( { type circle; centre (...); radius ...; } )");
     }
 
-    Generator<Dim> gen(dx);
+    Generator<Dim> gen(dx, periodic);
 
     // ---- walls ------------------------------------------------------------------------------
     std::vector<WallBox<Dim>> boxes;
     if (hasWalls) {
         for (const Dictionary* d : pd.dictList("walls")) {
             d->getChoice("type", {"box"});
-            boxes.push_back(readWallBox<Dim>(*d, dx));
+            boxes.push_back(readWallBox<Dim>(*d, dx, periodic));
             generateWallBox<Dim>(boxes.back(), dx, gen.addRegion("wall box", *d), gen);
         }
     }
@@ -533,6 +563,7 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
         f.position[i] = fluid.position[i];
         if (jitter > 0.0) {
             for (int d = 0; d < Dim; ++d) f.position[i][d] += jitter * dx * uniform();
+            f.position[i] = periodic.wrap(f.position[i]);
         }
         f.velocity[i] = fluid.velocity[i];
         f.mass[i] = mass;
@@ -568,6 +599,7 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
 
     system.dx = dx;
     system.rho0 = rho0;
+    system.periodic = periodic;
 }
 
 template SPH_EXPORT void generateParticles<1>(const Dictionary&, const Dictionary&, FluidSystem<1>&);

@@ -10,6 +10,7 @@
 #include "sph/functionObjects/FunctionObject.hpp"
 #include "sph/io/ParticleIO.hpp"
 #include "sph/io/PvdSeries.hpp"
+#include "sph/particles/Periodicity.hpp"
 #include "sph/physics/WcsphSolver.hpp"
 
 #include <chrono>
@@ -130,6 +131,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     TimeControl time(c);
     FluidSystem<Dim> s;
     s.dx = c.dict("system/particleDict").get<Real>("dx");
+    s.periodic = readPeriodicity<Dim>(c.dict("system/particleDict"), s.dx);
     s.gravity = readGravity<Dim>(c);
 
     // Initial state: the start time directory, or the latest one for a restart.

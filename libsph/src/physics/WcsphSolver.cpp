@@ -187,6 +187,15 @@ WcsphSolver<Dim>::WcsphSolver(Case& c, FluidSystem<Dim>& system) : s_(system)
     h_ = kernel_->hOverDx() * s_.dx;
     radius_ = kernel_->radius(h_);
     skin_ = settings_.skin * h_;
+    periodic_ = s_.periodic.any();
+    for (int d = 0; d < Dim; ++d) {
+        if (s_.periodic.periodic[std::size_t(d)] && !(s_.periodic.length[d] >= 2.0 * (radius_ + skin_))) {
+            throw Error("system/particleDict domain: the period " + std::to_string(s_.periodic.length[d])
+                        + " along axis " + std::to_string(d) + " is shorter than twice the search radius "
+                        + std::to_string(radius_ + skin_) + " (kernel radius + skin): a pair would "
+                        "interact through two images; enlarge the domain or refine dx");
+        }
+    }
     s_.fluid.h.assign(s_.fluid.size(), h_);
     s_.wall.h.assign(s_.wall.size(), h_);
 }
@@ -266,13 +275,15 @@ void WcsphSolver<Dim>::step(Real dt)
     // The first half-drift, with the largest displacement since the search that decides whether
     // this step searches again (one parallel region for both).
     const bool sinceSearch = xSearched_.size() == f.size();
+    const Periodicity<Dim>& periodic = s_.periodic;
+    const bool wrap = periodic.any();
     Real moved2 = 0.0;
     driftBalance_.run(f.size(), nf >= parallelThreshold, [&](std::size_t first, std::size_t count) {
         Real m2 = 0.0;
         for (std::size_t k = first; k < first + count; ++k) {
             f.position[k] += half * f.velocity[k];
             f.density[k] += half * drho[k];
-            if (sinceSearch) m2 = std::max(m2, (f.position[k] - xSearched_[k]).squaredNorm());
+            if (sinceSearch) m2 = std::max(m2, periodic.minimumImage(f.position[k] - xSearched_[k]).squaredNorm());
         }
 #pragma omp critical(sphStepMoved)
         moved2 = std::max(moved2, m2);
@@ -297,6 +308,7 @@ void WcsphSolver<Dim>::step(Real dt)
         for (std::size_t k = first; k < first + count; ++k) {
             f.density[k] += half * drho[k];
             f.position[k] += half * f.velocity[k];
+            if (wrap) f.position[k] = periodic.wrap(f.position[k]); // output inside the box
             v2 = std::max(v2, f.velocity[k].squaredNorm());
             a2 = std::max(a2, a[k].squaredNorm());
         }
@@ -390,7 +402,7 @@ bool WcsphSolver<Dim>::needsRebuild() const
         const Index nf = Index(x.size());
 #pragma omp parallel for reduction(max : moved2) schedule(static) if (nf >= parallelThreshold)
         for (Index i = 0; i < nf; ++i) {
-            moved2 = std::max(moved2, (x[std::size_t(i)] - xSearched_[std::size_t(i)]).squaredNorm());
+            moved2 = std::max(moved2, s_.periodic.minimumImage(x[std::size_t(i)] - xSearched_[std::size_t(i)]).squaredNorm());
         }
     }
     return 4.0 * moved2 >= skin_ * skin_;
@@ -424,7 +436,7 @@ void WcsphSolver<Dim>::rebuildNeighbours()
         if (k < nf) x_[k] = xSearched_[k] = f.position[k];
         else x_[k] = w.position[k - nf];
     }
-    grid_.build(x_, reach);
+    grid_.build(x_, reach, s_.periodic);
     findNeighbours(grid_, x_, f.position, reach, verletFluid_);
     if (nw > 0) {
         findNeighbours(grid_, x_, w.position, reach, wallCandidates_);
@@ -510,7 +522,7 @@ void WcsphSolver<Dim>::wallPressure()
             for (Index k = wallList_.offsets[iw]; k < wallList_.offsets[iw + 1]; ++k) {
                 const std::size_t j = std::size_t(wallList_.neighbours[std::size_t(k)]);
                 // Fluid sources only; candidates beyond the radius (the skin) get W = 0.
-                r[std::size_t(k) - k0] = (xw - x_[j]).norm();
+                r[std::size_t(k) - k0] = image(xw - x_[j]).norm();
             }
         }
         kernel_->evaluateUniform(k1 - k0, r.data(), h_, W.data(), nullptr);
@@ -534,7 +546,7 @@ inline void WcsphSolver<Dim>::wallSource(std::size_t iw, const Vec<Dim>& g, cons
         const Real W = pairW[std::size_t(k) - first];
         sumW += W;
         sumP += p_[j] * W;
-        sumRhoX += (rho_[j] * W) * (xw - x_[j]);
+        sumRhoX += (rho_[j] * W) * image(xw - x_[j]);
         sumV += W * v_[j];
     }
     Real pw = 0.0;
@@ -591,7 +603,7 @@ void WcsphSolver<Dim>::buildPairs()
             pairs_.x[ii] = xi; // the targets' positions, for the correction
             Index count = 0;
             for (Index k = verletFluid_.offsets[ii]; k < verletFluid_.offsets[ii + 1]; ++k) {
-                count += (x_[std::size_t(verletFluid_.neighbours[std::size_t(k)])] - xi).squaredNorm() < radius2;
+                count += image(x_[std::size_t(verletFluid_.neighbours[std::size_t(k)])] - xi).squaredNorm() < radius2;
             }
             offsets[ii + 1] = count;
         }
@@ -633,7 +645,7 @@ void WcsphSolver<Dim>::buildPairs()
             for (Index c = verletFluid_.offsets[ii]; c < verletFluid_.offsets[ii + 1]; ++c) {
                 const std::int32_t jj = verletFluid_.neighbours[std::size_t(c)];
                 const std::size_t j = std::size_t(jj);
-                const Vec<Dim> d = x_[j] - xi;
+                const Vec<Dim> d = image(x_[j] - xi);
                 const Real r2 = d.squaredNorm();
                 if (!(r2 < radius2)) continue;
                 fluidList_.neighbours[kk] = jj;
@@ -736,9 +748,11 @@ void WcsphSolver<Dim>::shift(Real dt, Real maxSpeed)
     shifting_->compute(in, shiftResult_);
     auto& surface = f.integer("freeSurface");
     const std::size_t nf = f.size();
+    const bool wrap = s_.periodic.any();
     inThreadBlocks(nf, parallelThreshold, [&](std::size_t first, std::size_t count) {
         for (std::size_t k = first; k < first + count; ++k) {
             f.position[k] += shiftResult_.shift[k];
+            if (wrap) f.position[k] = s_.periodic.wrap(f.position[k]);
             surface[k] = shiftResult_.surface[k];
         }
     });

@@ -7,6 +7,7 @@
 #include "sph/core/Export.hpp"
 #include "sph/core/Types.hpp"
 #include "sph/particles/ParticleSet.hpp"
+#include "sph/particles/Periodicity.hpp"
 
 #include <array>
 #include <cmath>
@@ -54,6 +55,8 @@ struct NeighbourList {
 // listed contiguously: points()[cellStart()[c] .. cellStart()[c+1]) are in cell c, in ascending
 // index order (the counting sort is stable). Cells are numbered row-major (last coordinate
 // fastest), so the cells of a stencil row are consecutive and read as one range.
+// Along a periodic axis the grid spans the period exactly (a whole number of cells, each at least
+// the cell size), cell coordinates wrap around, and distances are minimum-image ones.
 template <int Dim>
 class SPH_EXPORT CellGrid {
 public:
@@ -65,15 +68,23 @@ public:
     static constexpr Index minCells = 64;
 
     CellGrid() = default;
-    CellGrid(const std::vector<Vec<Dim>>& positions, Real cellSize) { build(positions, cellSize); }
+    CellGrid(const std::vector<Vec<Dim>>& positions, Real cellSize,
+             const Periodicity<Dim>& periodicity = Periodicity<Dim>{})
+    {
+        build(positions, cellSize, periodicity);
+    }
 
     // (Re)builds the grid, reusing its storage. cellSize is the largest search radius the grid
     // will serve; throws sph::Error if it is not positive and finite or if a position is not
-    // finite (the usual sign of a blown-up simulation).
-    void build(const std::vector<Vec<Dim>>& positions, Real cellSize);
+    // finite (the usual sign of a blown-up simulation), or if a period is shorter than twice the
+    // cell size (a pair would have two images within the radius).
+    void build(const std::vector<Vec<Dim>>& positions, Real cellSize,
+               const Periodicity<Dim>& periodicity = Periodicity<Dim>{});
 
-    // Actual cell size: at least the requested one (see the cap above).
+    // Actual cell size: at least the requested one (see the cap above; periodic axes may have
+    // wider cells, so that a whole number of them spans the period).
     Real cellSize() const { return cellSize_; }
+    const Periodicity<Dim>& periodicity() const { return periodicity_; }
     const Vec<Dim>& origin() const { return origin_; }
     const Coords& dims() const { return dims_; }
     Index cellCount() const { return Index(cellStart_.size()) - 1; }
@@ -82,12 +93,19 @@ public:
     bool empty() const { return points_.empty(); }
 
     // Cell coordinates of any point, saturated to [-2, dims + 1] so that far-away targets get an
-    // empty stencil instead of an integer overflow (NaN saturates low and finds nothing).
+    // empty stencil instead of an integer overflow (NaN saturates low and finds nothing); along
+    // periodic axes wrapped into [0, dims).
     Coords coordsOf(const Vec<Dim>& x) const
     {
         Coords c;
         for (int d = 0; d < Dim; ++d) {
-            Real q = (x[d] - origin_[d]) * invCellSize_;
+            Real q = (x[d] - origin_[d]) * invCellSize_[d];
+            if (periodicity_.periodic[std::size_t(d)]) {
+                if (!std::isfinite(q)) q = 0.0;
+                Index k = Index(std::floor(q)) % dims_[d];
+                c[d] = k < 0 ? k + dims_[d] : k;
+                continue;
+            }
             const Real hi = Real(dims_[d] + 1);
             if (!(q > -2.0)) q = -2.0;
             else if (q > hi) q = hi;
@@ -119,7 +137,8 @@ public:
 
 private:
     Real cellSize_ = 0.0;
-    Real invCellSize_ = 0.0;
+    Vec<Dim> invCellSize_ = Vec<Dim>::Zero(); // per axis (periodic axes: cells per period / period)
+    Periodicity<Dim> periodicity_;
     Vec<Dim> origin_ = Vec<Dim>::Zero();
     Coords dims_{};
     std::vector<Index> cellStart_{0};
@@ -128,7 +147,7 @@ private:
 };
 
 // All sources j with |x_i - x_j| < radius for every target i (strictly less: kernels vanish at
-// their support radius). The grid must have been built from sourcePositions with a cell size
+// their support radius; minimum-image distances along the grid's periodic axes). The grid must have been built from sourcePositions with a cell size
 // >= radius. Parallel over targets with OpenMP; the result does not depend on the thread count.
 // (A per-particle radius would be an overload taking const std::vector<Real>&.)
 template <int Dim>

@@ -3,6 +3,7 @@
 // wall particles (possibly none), the time, and the constants of the case.
 #include "sph/core/Types.hpp"
 #include "sph/particles/ParticleSet.hpp"
+#include "sph/particles/Periodicity.hpp"
 
 namespace sph {
 
@@ -18,6 +19,7 @@ struct FluidSystem {
     Real dx = 0.0;                          // initial particle spacing (system/particleDict)
     Real rho0 = 1000.0;                     // reference density (constant/physicalProperties)
     Vec<Dim> gravity = Vec<Dim>::Zero();    // constant/g
+    Periodicity<Dim> periodic;              // system/particleDict periodic, domain (default none)
 };
 
 } // namespace sph

@@ -47,6 +47,9 @@
 // Particle shifting (`shifting { type deltaPlus; }`, ParticleShifting.hpp) moves the particles
 // at the end of each step towards a regular distribution, from the step's pairs.
 //
+// Periodic axes (system/particleDict periodic): pairs through the minimum image, positions
+// wrapped into the box at the end of each step.
+//
 // Walls: fixed dummy particles (several layers) whose pressure is extrapolated from the fluid
 // (Adami, Hu & Adams 2012, eq. 27) and whose density follows from the inverse equation of state;
 // their velocity for the viscous terms is the no-slip extrapolation -sum v_f W / sum W.
@@ -182,6 +185,8 @@ private:
     void plainAtFreeSurface();
     Vec<Dim> reverseWeight(std::size_t k, std::size_t i, std::size_t j) const;
     bool shiftingActive() const { return shifting_ && shifting_->active(); }
+    // The pair displacement x_j - x_i as the pair sees it: the minimum image across periodic axes.
+    Vec<Dim> image(const Vec<Dim>& d) const { return periodic_ ? s_.periodic.minimumImage(d) : d; }
     void shift(Real dt, Real maxSpeed);
 
     FluidSystem<Dim>& s_;
@@ -195,6 +200,7 @@ private:
     Real h_ = 0.0;
     Real radius_ = 0.0;
     bool corrected_ = false;
+    bool periodic_ = false;  // some axis is periodic (s_.periodic)
     bool operators_ = false; // corrected_ through ops_ rather than weights_
     bool momentSums_ = false; // some operator reads the moment sums (KGF): accumulate them
 
