@@ -21,6 +21,10 @@ set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.70 REQUIRED COMPONENTS program_options)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOXMLParser)
+# muparser reads the formulas of initial fields (sph/core/Expression.hpp); Debian ships no CMake
+# package for it, only a pkg-config module.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)
 if(SPH_WITH_OPENMP)
     find_package(OpenMP REQUIRED)
 endif()

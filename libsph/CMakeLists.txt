@@ -26,6 +26,8 @@ target_link_libraries(sph PUBLIC Eigen3::Eigen ${CMAKE_DL_LIBS}
                           PRIVATE Boost::program_options)
 # VTK stays private: its headers appear only in src/io/.
 target_link_libraries(sph PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOXMLParser)
+# muparser stays private too: its headers appear only in src/core/Expression.cpp (a pimpl).
+target_link_libraries(sph PRIVATE PkgConfig::MUPARSER)
 if(SPH_WITH_OPENMP)
     target_link_libraries(sph PUBLIC OpenMP::OpenMP_CXX)
 endif()

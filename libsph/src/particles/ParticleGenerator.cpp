@@ -4,6 +4,7 @@
 // any pair closer than dx, so the result is a set of lattices with spacing at least dx.
 #include "sph/particles/ParticleGenerator.hpp"
 
+#include "sph/core/Expression.hpp"
 #include "sph/physics/EquationOfState.hpp"
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -295,7 +297,7 @@ WallBox<Dim> readWallBox(const Dictionary& d, Real dx, const Periodicity<Dim>& p
 template <int Dim>
 struct Generated {
     std::vector<Vec<Dim>> position;
-    std::vector<Vec<Dim>> velocity;
+    std::vector<int> velocity; // per particle: its region's velocity field (-1: at rest)
 };
 
 struct Region {
@@ -316,7 +318,7 @@ public:
 
     // Adds a particle of region r unless it coincides with an earlier one of the same kind;
     // throws if it is closer than dx to any other. Returns whether it was added.
-    bool add(const Vec<Dim>& position, const Vec<Dim>& v, std::size_t r, bool wall)
+    bool add(const Vec<Dim>& position, int v, std::size_t r, bool wall)
     {
         const Vec<Dim> x = periodic_.wrap(position); // a region across a periodic face continues on the other side
         const auto [j, d] = hash_.nearest(x);
@@ -381,13 +383,13 @@ void generateWallBox(const WallBox<Dim>& box, Real dx, std::size_t region, Gener
                 x[a] = box.lo[a] + (Real(i[a]) + 0.5) * dx;
             }
         }
-        if (!inside) gen.add(x, Vec<Dim>::Zero(), region, true);
+        if (!inside) gen.add(x, -1, region, true);
     });
 }
 
 // Adds a fluid particle after checking that it is not inside the layers of a wall box.
 template <int Dim>
-void addFluid(const Vec<Dim>& x, const Vec<Dim>& v, std::size_t region, const Dictionary& d,
+void addFluid(const Vec<Dim>& x, int v, std::size_t region, const Dictionary& d,
               const std::string& kind, const std::vector<WallBox<Dim>>& boxes, Real dx,
               Generator<Dim>& gen)
 {
@@ -435,8 +437,29 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
     const Real mass = rho0 * std::pow(dx, Dim);
 
     // ---- fluid settings (checked before anything is generated) -------------------------------
-    const Vec<Dim> fluidVelocity = fluidDict.getOrDefault<Vec<Dim>>("velocity", Vec<Dim>::Zero());
-    const bool hydrostatic = fluidDict.getChoice("pressure", {"zero", "hydrostatic"}, "zero") == "hydrostatic";
+    // Velocity fields: numbers or formulas of x, y, z (Expression.hpp), evaluated at each
+    // particle's final position: the fluid's (fluidVelocity; -1: at rest), or a block's or shape's
+    // own.
+    std::vector<VectorExpression<Dim>> velocities;
+    int fluidVelocity = -1;
+    if (fluidDict.found("velocity")) {
+        velocities.emplace_back(fluidDict, "velocity");
+        fluidVelocity = 0;
+    }
+    auto regionVelocity = [&](const Dictionary& d) {
+        if (!d.found("velocity")) return fluidVelocity;
+        velocities.emplace_back(d, "velocity");
+        return int(velocities.size()) - 1;
+    };
+    // pressure: zero, hydrostatic, or the gauge pressure as a number or a formula.
+    std::optional<ScalarExpression> pressureField;
+    bool hydrostatic = false;
+    if (const Entry* e = fluidDict.findEntry("pressure"); e && e->values.size() == 1
+                                                          && e->values[0].kind != Value::Kind::Word) {
+        pressureField.emplace(fluidDict, "pressure");
+    } else {
+        hydrostatic = fluidDict.getChoice("pressure", {"zero", "hydrostatic"}, "zero") == "hydrostatic";
+    }
     Real freeSurface = 0;
     const Real gNorm = system.gravity.norm();
     if (hydrostatic) {
@@ -491,7 +514,7 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
     if (hasBlocks) {
         for (const Dictionary* d : fluidDict.dictList("blocks")) {
             const auto [lo, hi] = readBounds<Dim>(*d);
-            const Vec<Dim> v = d->getOrDefault<Vec<Dim>>("velocity", fluidVelocity);
+            const int v = regionVelocity(*d);
             d->checkUnknownKeys({});
             std::array<long long, Dim> first{}, last{};
             for (int a = 0; a < Dim; ++a) last[a] = latticeCount(hi[a] - lo[a], dx);
@@ -519,7 +542,7 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
             const Vec<Dim> centre = d->get<Vec<Dim>>("centre");
             const Real radius = d->get<Real>("radius");
             if (!(radius > 0)) d->error("radius", "The radius must be positive", "found " + num(radius));
-            const Vec<Dim> v = d->getOrDefault<Vec<Dim>>("velocity", fluidVelocity);
+            const int v = regionVelocity(*d);
             d->checkUnknownKeys({});
             const long long m = static_cast<long long>(std::ceil(radius / dx)) + 1;
             std::array<long long, Dim> first, last;
@@ -565,16 +588,18 @@ void generateParticles(const Dictionary& particleDict, const Dictionary& physica
             for (int d = 0; d < Dim; ++d) f.position[i][d] += jitter * dx * uniform();
             f.position[i] = periodic.wrap(f.position[i]);
         }
-        f.velocity[i] = fluid.velocity[i];
+        f.velocity[i] = fluid.velocity[i] < 0 ? Vec<Dim>::Zero()
+                                              : velocities[std::size_t(fluid.velocity[i])](f.position[i]);
         f.mass[i] = mass;
-        if (hydrostatic) {
-            const Real height = -f.position[i].dot(gHat);
-            const Real p = p0 + rho0 * gNorm * std::max<Real>(0, freeSurface - height);
+        if (hydrostatic || pressureField) {
+            const Real gauge = hydrostatic ? rho0 * gNorm * std::max<Real>(0, freeSurface + f.position[i].dot(gHat))
+                                           : (*pressureField)(f.position[i]);
+            const Real p = p0 + gauge;
             const Real rho = eos->density(p);
             if (!(rho > 0) || !std::isfinite(rho)) {
                 fluidDict.error("pressure", "The equation of state has no density for the "
-                                            "hydrostatic pressure " + num(p) + " at "
-                                                + vecStr<Dim>(f.position[i]));
+                                            + std::string(hydrostatic ? "hydrostatic " : "") + "pressure "
+                                            + num(p) + " at " + vecStr<Dim>(f.position[i]));
             }
             f.pressure[i] = p;
             f.density[i] = rho;

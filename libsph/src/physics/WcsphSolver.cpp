@@ -787,6 +787,11 @@ void WcsphSolver<Dim>::momentumPass()
     const auto& gradW = pairs_.gradW;
     const auto& wallVisc = s_.wall.velocity;
     const Real h = h_, eta2 = 0.01 * h_ * h_;
+    // The laminar term's guard against r -> 0 only: x.grad W / r^2 = W'(r) / r stays finite for the
+    // kernels here. Morris's 0.01 h^2 lowers the viscosity by about 1.5% at h = 2 dx, at every
+    // resolution (the Taylor-Green vortex's kinetic energy decayed 2.8% too slowly at t = 1 for
+    // dx = 1/50 and 1/100 alike).
+    const Real laminarEta2 = 1e-6 * h_ * h_;
     const Real c0 = eos_->c0();
     const Real twoMu = 2.0 * settings_.mu;
     const Real alpha = settings_.alpha;
@@ -858,7 +863,7 @@ void WcsphSolver<Dim>::momentumPass()
                     }
                     if constexpr (Laminar) {
                         // Morris et al. (1997): sum_j m_j (mu_i + mu_j)/(rho_i rho_j) x_ij.gradW/(r^2 + eta^2) v_ij
-                        a += (mj * twoMu / (rhoi * rhoj) * (-d.dot(gw)) / (r2 + eta2)) * vij;
+                        a += (mj * twoMu / (rhoi * rhoj) * (-d.dot(gw)) / (r2 + laminarEta2)) * vij;
                     }
                 }
             }

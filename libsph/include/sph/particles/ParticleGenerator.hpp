@@ -10,6 +10,11 @@
 //                           dispatches on it). Vectors below have `dimension` components.
 //   dx          0.01;       particle spacing, > 0. Fluid and wall particles lie on lattices of
 //                           spacing dx; each particle gets mass rho0 dx^dimension.
+//   periodic    (x y);      optional periodic axes, with
+//   domain      { min (0 0); max (1 1); }   the periodic box (Periodicity.hpp): each periodic
+//                           extent a whole number of dx; particles of a region that crosses a
+//                           periodic face are wrapped to the other side, and spacing is checked
+//                           across the boundary; wall boxes must be open along periodic axes.
 //   fluid                   required; must produce at least one particle
 //   {
 //       blocks ( { min (0 0); max (0.5 1); velocity (0 0); } ... );
@@ -22,9 +27,15 @@
 //                           optional other regions, filled with the lattice points
 //                           centre + (i + 1/2) dx inside them. type circle (synonym sphere):
 //                           |x - centre| <= radius, a segment in 1D, a disc in 2D, a ball in 3D.
-//       velocity (0 0);     initial velocity of every fluid particle (default zero).
+//       velocity (0 0);     initial velocity of every fluid particle (default zero). Each
+//                           component (here and in blocks and shapes) is a number or a formula
+//                           of x, y, z in quotes (sph/core/Expression.hpp, muparser), evaluated
+//                           at the particle's final (jittered, wrapped) position:
+//                           velocity ("sin(2*pi*x)*cos(2*pi*y)" "-cos(2*pi*x)*sin(2*pi*y)");
 //       pressure hydrostatic;   zero (default): rho = rho0 and p = p(rho0) (the background
-//                           pressure, 0 unless the EOS sets one). hydrostatic: the gauge pressure
+//                           pressure, 0 unless the EOS sets one). A number or a quoted formula:
+//                           the gauge pressure p - p(rho0), e.g. "250*(cos(4*pi*x) + cos(4*pi*y))",
+//                           with the density from the inverse equation of state. hydrostatic: the gauge pressure
 //                           rho0 |g| (freeSurface - height), height measured along -g and 0
 //                           above the free surface, with the density from the inverse equation of
 //                           state, so that p(rho) = p and the column starts in equilibrium. Needs
