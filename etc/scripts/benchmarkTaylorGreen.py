@@ -3,12 +3,14 @@
 
     benchmarkTaylorGreen.py [--n 25 50 100] [--corrections none cspm kernelGradientCorrection fpm kgf]
                             [--forms nonConservative adjoint reverse] [--shifting none deltaPlus]
+                            [--viscosity corrected plain]
                             [--c0 10] [--endTime 1] [--threads 2] [--jobs 1]
                             [--out benchmarks/taylorGreen.csv] [--build build]
 
 For each n (dx = 1/n) x correction x correctedForm x shifting, runs the tutorial in a scratch
 folder with correctedTerms (pressureGradient divergence densityGradient) for the matrix corrections
-(plain SPH: densityGradient only, and no form) and records, at endTime, the taylorGreenError
+(plain SPH: densityGradient only, and no form), with the laminar term renormalised (`viscosity` in
+correctedTerms, --viscosity corrected) or Morris's plain term (--viscosity plain), and records, at endTime, the taylorGreenError
 function object's L2 velocity error and kinetic-energy error, the error of the maximum speed, the
 wall time, the steps and the particle-steps per second, and whether a guard stopped the run.
 Runs append to --out as they finish (a killed survey keeps what it measured); --report prints the
@@ -29,15 +31,16 @@ from concurrent.futures import ThreadPoolExecutor
 here = os.path.dirname(os.path.abspath(__file__))
 project = os.path.abspath(os.path.join(here, "..", ".."))
 tutorial = os.path.join(project, "tutorials", "wcsphFoam", "taylorGreen2D")
-fields = ["correction", "form", "shifting", "n", "dx", "c0", "hOverDx", "endTime", "threads", "reached",
+fields = ["correction", "form", "shifting", "viscosity", "n", "dx", "c0", "hOverDx", "endTime", "threads", "reached",
           "guard", "L2", "energyError", "maxSpeedError", "wallTime", "steps", "particleStepsPerSecond"]
 
 
-def run(bindir, scratch, corr, form, shifting, n, c0, hOverDx, end, threads):
-    case = os.path.join(scratch, "%s-%s-%s-%d-%g" % (corr, form, shifting, n, c0))
+def run(bindir, scratch, corr, form, shifting, viscosity, n, c0, hOverDx, end, threads):
+    case = os.path.join(scratch, "%s-%s-%s-%s-%d-%g" % (corr, form, shifting, viscosity, n, c0))
     shutil.rmtree(case, ignore_errors=True)
     shutil.copytree(tutorial, case, ignore=shutil.ignore_patterns("[0-9]*", "postProcessing", "log.*", "*.pvd"))
-    terms = "(densityGradient)" if corr == "none" else "(pressureGradient divergence densityGradient)"
+    terms = "densityGradient" if corr == "none" else "pressureGradient divergence densityGradient"
+    terms = "(" + terms + (" viscosity" if viscosity == "corrected" else "") + ")"
     sets = ["system/particleDict:dx=%.17g" % (1.0 / n), "system/controlDict:endTime=%g" % end,
             "system/controlDict:writeInterval=%g" % end,
             "system/sphSchemes:correction={ type %s; }" % corr,
@@ -67,7 +70,8 @@ def run(bindir, scratch, corr, form, shifting, n, c0, hOverDx, end, threads):
     if os.path.exists(dat):
         rows = [[float(v) for v in l.split()] for l in open(dat) if l.strip() and not l.startswith("#")]
     last = rows[-1] if rows else [0.0] * 7
-    out = {"correction": corr, "form": form if corr != "none" else "-", "shifting": shifting, "n": n,
+    out = {"correction": corr, "form": form if corr != "none" else "-", "shifting": shifting,
+           "viscosity": viscosity, "n": n,
            "dx": "%.6g" % (1.0 / n), "c0": c0, "hOverDx": hOverDx, "endTime": end, "threads": threads,
            "reached": "%.4f" % last[0], "guard": guard, "L2": "%.5g" % last[1], "energyError": "%.5g" % last[4],
            "maxSpeedError": "%.5g" % (last[5] / last[6] - 1.0 if last[6] > 0 else float("nan")),
@@ -83,14 +87,15 @@ def report(path):
     for r in rows:
         if r["guard"] or float(r["reached"]) < float(r["endTime"]) - 1e-9:
             continue
-        key = (r["correction"], r["form"], r["shifting"], r["c0"], r["hOverDx"])
+        key = (r["correction"], r["form"], r["shifting"], r.get("viscosity", "plain"), r["c0"], r["hOverDx"])
         schemes.setdefault(key, {})[int(r["n"])] = float(r["L2"])
-    print("%-26s %-16s %-10s %5s %5s  %s" % ("correction", "form", "shifting", "c0", "h/dx", "L2 by n; orders"))
+    print("%-26s %-16s %-10s %-10s %5s %5s  %s" % ("correction", "form", "shifting", "viscosity", "c0", "h/dx",
+                                                  "L2 by n; orders"))
     for key, errs in sorted(schemes.items()):
         ns = sorted(errs)
         orders = ["%d->%d: %.2f" % (a, b, math.log(errs[a] / errs[b]) / math.log(b / a))
                   for a, b in zip(ns, ns[1:]) if errs[a] > 0 and errs[b] > 0]
-        print("%-26s %-16s %-10s %5s %5s  %s; %s" % (key + (" ".join("%d:%.3g" % (k, errs[k]) for k in ns),
+        print("%-26s %-16s %-10s %-10s %5s %5s  %s; %s" % (key + (" ".join("%d:%.3g" % (k, errs[k]) for k in ns),
                                                               ", ".join(orders))))
 
 
@@ -100,6 +105,7 @@ def main():
     ap.add_argument("--corrections", nargs="+", default=["none", "cspm", "kernelGradientCorrection", "fpm", "kgf"])
     ap.add_argument("--forms", nargs="+", default=["nonConservative", "adjoint", "reverse"])
     ap.add_argument("--shifting", nargs="+", default=["none", "deltaPlus"])
+    ap.add_argument("--viscosity", nargs="+", default=["corrected"], choices=["corrected", "plain"])
     ap.add_argument("--c0", type=float, nargs="+", default=[10.0])
     ap.add_argument("--hOverDx", type=float, default=2.0)
     ap.add_argument("--endTime", type=float, default=1.0)
@@ -120,15 +126,16 @@ def main():
             for corr in a.corrections:
                 for form in (a.forms if corr != "none" else ["-"]):
                     for sh in a.shifting:
-                        variants.append((corr, form, sh, n, c0))
+                        for visc in a.viscosity:
+                            variants.append((corr, form, sh, visc, n, c0))
     new = not os.path.exists(a.out)
     with open(a.out, "a", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=fields)
         if new:
             w.writeheader()
         with ThreadPoolExecutor(max_workers=a.jobs) as pool:
-            futures = [pool.submit(run, bindir, scratch, c, f, s, n, c0, a.hOverDx, a.endTime, a.threads)
-                       for c, f, s, n, c0 in variants]
+            futures = [pool.submit(run, bindir, scratch, c, f, s, v, n, c0, a.hOverDx, a.endTime, a.threads)
+                       for c, f, s, v, n, c0 in variants]
             for fut in futures:
                 r = fut.result()
                 w.writerow(r)

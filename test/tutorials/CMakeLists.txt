@@ -63,10 +63,10 @@ set_tests_properties(regression.damBreakFoam.impactAgainstBuchner PROPERTIES LAB
 set_tests_properties(tutorial.damBreakFoam.damBreakPressure2D PROPERTIES FIXTURES_SETUP damBreakPressure2D)
 
 # The Taylor-Green vortex (Re 100, t = 1) at the tutorial's dx = 1/50 and at 1/25, with the
-# default scheme (kernelGradientCorrection in all terms, reverse form, delta-plus shifting): the
-# kinetic energy decays at the exact rate 16 pi^2 nu within 2% (measured -0.7%), the L2 velocity
-# error at 1/50 is below 1% (0.58%) and falls from 1/25 to 1/50 at an order of at least 1.5
-# (3.8; 1/50 -> 1/100 is 1.2, see doc/validation.md).
+# default scheme (kernelGradientCorrection in all terms and the viscosity, reverse form, shifting): the
+# kinetic energy decays at the exact rate 16 pi^2 nu within 2% (measured -0.4%), the L2 velocity
+# error at 1/50 is below 1% (0.47%) and falls from 1/25 to 1/50 at an order of at least 1.5
+# (4.1; 1/50 -> 1/100 is 2.4, see doc/validation.md).
 sph_add_tutorial_test(wcsphFoam.taylorGreen2D tutorials/wcsphFoam/taylorGreen2D TIMEOUT 600)
 sph_add_tutorial_test(wcsphFoam.taylorGreen2D.coarse tutorials/wcsphFoam/taylorGreen2D TIMEOUT 300
     ARGS -set system/particleDict:dx=0.04)
@@ -84,3 +84,17 @@ set_tests_properties(regression.wcsphFoam.taylorGreenDecayAndOrder regression.wc
     FIXTURES_REQUIRED taylorGreen2D)
 set_tests_properties(tutorial.wcsphFoam.taylorGreen2D tutorial.wcsphFoam.taylorGreen2D.coarse
     PROPERTIES FIXTURES_SETUP taylorGreen2D)
+
+# ---- hydrostaticTank (a water column at rest; hydrostaticError function object) --------------
+# The tutorial's own resolution (dx H/25), shortened to 2 s (its 10 s take 1-2 minutes): the max
+# of |p - rho0 g (H - y)| / (rho0 g H) below the free-surface band stays within 1% in every row
+# (measured 0.90%, at t = 0.5 s) and the run reaches 2 s (etc/scripts/hydrostaticError.py).
+sph_add_tutorial_test(damBreakFoam.hydrostaticTank tutorials/damBreakFoam/hydrostaticTank TIMEOUT 300
+    ARGS -set system/controlDict:endTime=2)
+add_test(NAME regression.damBreakFoam.hydrostaticTankError
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/etc/scripts/hydrostaticError.py
+                 ${CMAKE_CURRENT_BINARY_DIR}/damBreakFoam.hydrostaticTank/postProcessing/hydrostaticError/0/hydrostaticError.dat
+                 --endTime 2 --max 0.01)
+set_tests_properties(regression.damBreakFoam.hydrostaticTankError PROPERTIES LABELS regression
+    DEPENDS tutorial.damBreakFoam.hydrostaticTank FIXTURES_REQUIRED hydrostaticTank)
+set_tests_properties(tutorial.damBreakFoam.hydrostaticTank PROPERTIES FIXTURES_SETUP hydrostaticTank)

@@ -54,13 +54,14 @@ void readSettings(Case& c, WcsphSettings& st, Real& rho0, Real& mu)
     // Which derivatives the correction is applied to (see WcsphSolver.hpp).
     if (schemes.found("correctedTerms")) {
         st.correctDivergence = st.correctDensityGradient = st.correctPressureGradient = false;
-        static const std::vector<std::string> valid{"divergence", "densityGradient", "pressureGradient"};
+        static const std::vector<std::string> valid{"divergence", "densityGradient", "pressureGradient", "viscosity"};
         for (const std::string& t : schemes.get<std::vector<std::string>>("correctedTerms")) {
             if (t == "divergence") st.correctDivergence = true;
             else if (t == "densityGradient") st.correctDensityGradient = true;
             else if (t == "pressureGradient") st.correctPressureGradient = true;
+            else if (t == "viscosity") st.correctViscosity = true;
             else schemes.error("correctedTerms", "Unknown corrected term '" + t + "'",
-                               "valid: divergence densityGradient pressureGradient" + didYouMean(t, valid));
+                               "valid: divergence densityGradient pressureGradient viscosity" + didYouMean(t, valid));
         }
     }
 
@@ -629,6 +630,8 @@ void WcsphSolver<Dim>::buildPairs()
     auto& kernelSum = s_.fluid.scalar("kernelSum");
     auto& neighbours = s_.fluid.integer("neighbours");
     const bool moments = corrected_ || shiftingActive(); // shifting's free-surface test reads them
+    const bool renormalise = viscosityRenormalised();
+    if (renormalise) viscousScale_.resize(nf);
     if (moments) pairs_.moments.resize(nf);
     else pairs_.moments.clear();
     // The fill, the kernel and the sums in one parallel region, a block of targets at a time:
@@ -669,6 +672,14 @@ void WcsphSolver<Dim>::buildPairs()
             }
             kernelSum[ii] = sum;
             neighbours[ii] = int(offsets[ii + 1] - offsets[ii]);
+            if (renormalise) {
+                // Dim / sum_j V_j d_ij . grad_i W_ij: 1 for the continuous kernel.
+                Real trace = 0.0;
+                for (Index k = offsets[ii]; k < offsets[ii + 1]; ++k) {
+                    trace += pairs_.V[std::size_t(k)] * pairs_.gradW[std::size_t(k)].dot(pairs_.dx[std::size_t(k)]);
+                }
+                viscousScale_[ii] = trace > 0 ? Real(Dim) / trace : 1.0;
+            }
             if (moments) pairs_.moments[ii] = m;
         }
     });
@@ -792,6 +803,7 @@ void WcsphSolver<Dim>::momentumPass()
     // resolution (the Taylor-Green vortex's kinetic energy decayed 2.8% too slowly at t = 1 for
     // dx = 1/50 and 1/100 alike).
     const Real laminarEta2 = 1e-6 * h_ * h_;
+    const bool renormalised = viscosityRenormalised();
     const Real c0 = eos_->c0();
     const Real twoMu = 2.0 * settings_.mu;
     const Real alpha = settings_.alpha;
@@ -862,8 +874,12 @@ void WcsphSolver<Dim>::momentumPass()
                         }
                     }
                     if constexpr (Laminar) {
-                        // Morris et al. (1997): sum_j m_j (mu_i + mu_j)/(rho_i rho_j) x_ij.gradW/(r^2 + eta^2) v_ij
-                        a += (mj * twoMu / (rhoi * rhoj) * (-d.dot(gw)) / (r2 + laminarEta2)) * vij;
+                        // Morris et al. (1997): sum_j m_j (mu_i + mu_j)/(rho_i rho_j) x_ij.gradW/(r^2 + eta^2) v_ij,
+                        // renormalised (correctedTerms viscosity) by the pair's mean of the scales
+                        // s_i = Dim / sum_j V_j d_ij . grad W_ij (walls: s_i), which keeps it antisymmetric.
+                        Real scale = 1.0;
+                        if (renormalised) scale = Walls && j >= nf ? viscousScale_[ii] : 0.5 * (viscousScale_[ii] + viscousScale_[j]);
+                        a += (scale * mj * twoMu / (rhoi * rhoj) * (-d.dot(gw)) / (r2 + laminarEta2)) * vij;
                     }
                 }
             }

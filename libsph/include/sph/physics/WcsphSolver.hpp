@@ -12,7 +12,14 @@
 //    with; without it the diffusion term's correction is wrong wherever the support is truncated
 //    (free surface, walls) and diffuses the hydrostatic stratification;
 //  - divergence: the velocity divergence of the continuity equation;
-//  - pressureGradient: the pressure force of the momentum equation.
+//  - pressureGradient: the pressure force of the momentum equation;
+//  - viscosity: the laminar (Morris) term scaled by s_i = Dim / sum_j V_j d_ij . grad_i W_ij, the
+//    scalar of the kernel gradient correction, so that it is exact for the Laplacian of |x|^2 at
+//    every particle with a symmetric neighbourhood (the plain term is off by the kernel's
+//    discretisation error, which does not fall with dx at fixed h/dx: 0.08% on a lattice at
+//    h = 2 dx, more on a flow's disordered particles; in the Taylor-Green vortex it held the
+//    error at 0.26% at dx 1/100, 0.09% with the scale); pairs use (s_i + s_j)/2, so momentum
+//    is still conserved. Any correction, plain SPH's included: the scale needs no matrix.
 // b_ij below is the correction's gradient weight of pair (i, j), j != i (for plain SPH
 // V_j grad_i W_ij), exact for linear fields: sum_j b_ij (f_j - f_i) = grad f_i.
 //
@@ -96,6 +103,7 @@ struct SPH_EXPORT WcsphSettings {
     bool correctDivergence = false;       // correctedTerms (densityGradient) by default
     bool correctDensityGradient = true;
     bool correctPressureGradient = false;
+    bool correctViscosity = false;        // the laminar term renormalised (see WcsphSolver.hpp)
     enum class Form { NonConservative, Adjoint, Reverse };
     Form form = Form::NonConservative; // correctedForm
     // Free-surface particles (Marrone's lambda below this) use plain SPH operators (0: off;
@@ -185,6 +193,7 @@ private:
     void plainAtFreeSurface();
     Vec<Dim> reverseWeight(std::size_t k, std::size_t i, std::size_t j) const;
     bool shiftingActive() const { return shifting_ && shifting_->active(); }
+    bool viscosityRenormalised() const { return settings_.correctViscosity && settings_.mu > 0; }
     // The pair displacement x_j - x_i as the pair sees it: the minimum image across periodic axes.
     Vec<Dim> image(const Vec<Dim>& d) const { return periodic_ ? s_.periodic.minimumImage(d) : d; }
     void shift(Real dt, Real maxSpeed);
@@ -231,6 +240,7 @@ private:
     std::vector<Vec<Dim>> wallSlip_; // corrected divergence: the walls' tangential fluid velocity
     std::vector<Index> reverse_; // conservative forms with per-pair weights: the pair (j, i) of pair k
     std::vector<Vec<Dim>> gradRho_;
+    std::vector<Real> viscousScale_; // correctedTerms viscosity: Dim / sum_j V_j d_ij . grad W_ij
     // The threads' split of each loop over the particles (ThreadBalance.hpp).
     ThreadBalance countBalance_, fillBalance_, wallBalance_, momentumBalance_, continuityBalance_;
     ThreadBalance driftBalance_, sourceBalance_, kickBalance_, endBalance_;
