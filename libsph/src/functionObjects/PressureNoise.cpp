@@ -33,7 +33,7 @@ void PressureNoise::writeRow(const FluidSystem<Dim>& s)
     if (f.size() > 0) {
         // Per-particle squares in parallel, summed in order: the same bits on any thread count.
         std::vector<Real> d2(f.size());
-        const CellGrid<Dim> grid(f.position, radius);
+        const CellGrid<Dim> grid(f.position, radius, s.periodic); // minimum-image pairs across periodic axes
         NeighbourList near;
         findNeighbours(grid, f.position, f.position, radius, near);
         const Index n = Index(f.size());
@@ -43,7 +43,7 @@ void PressureNoise::writeRow(const FluidSystem<Dim>& s)
             Real sumW = 0.0, sumWp = 0.0;
             for (const std::int32_t j : near[i]) {
                 const std::size_t jj = std::size_t(j);
-                const Real w = shepardShape((f.position[jj] - f.position[i]).norm(), radius) * f.mass[jj] / f.density[jj];
+                const Real w = shepardShape(s.periodic.minimumImage(f.position[jj] - f.position[i]).norm(), radius) * f.mass[jj] / f.density[jj];
                 sumW += w;
                 sumWp += w * f.pressure[jj];
             }

@@ -54,7 +54,7 @@ void Probes::writeRow(const FluidSystem<Dim>& s)
 
     std::vector<Real> p(x.size(), std::numeric_limits<Real>::quiet_NaN());
     if (f.size() > 0) {
-        const CellGrid<Dim> grid(f.position, radius);
+        const CellGrid<Dim> grid(f.position, radius, s.periodic); // minimum-image pairs across periodic axes
         NeighbourList near;
         findNeighbours(grid, f.position, x, radius, near);
         for (std::size_t k = 0; k < x.size(); ++k) {
@@ -68,7 +68,7 @@ void Probes::writeRow(const FluidSystem<Dim>& s)
                                 + std::to_string(f.mass[j]) + ", density "
                                 + std::to_string(f.density[j]) + ")");
                 }
-                const Real w = shepardShape((f.position[j] - x[k]).norm(), radius) * V;
+                const Real w = shepardShape(s.periodic.minimumImage(f.position[j] - x[k]).norm(), radius) * V;
                 sumW += w;
                 sumWp += w * f.pressure[j];
             }
