@@ -1,8 +1,9 @@
 #pragma once
 // `hydrostaticError`: how far a column at rest is from hydrostatic equilibrium,
 //   e_i = | p_i - p0 - rho0 |g| (H - z_i) | / (rho0 |g| H),   z_i = -x_i . g / |g|,
-// over the fluid particles below the free-surface band, z_i <= H - band, where the kernel
-// support is full (the band excludes the particles whose sums are truncated by the surface).
+// over the fluid particles below the free-surface band, z_i <= H - band: the band leaves out
+// the particles whose kernel sums the surface truncates (its default, 3 dx, covers the 2.6 dx
+// support of the cubic spline with h = 1.3 dx; give a wider kernel's support explicitly).
 // H is the initial height of the free surface along -g (particleDict's freeSurface; the floor is
 // at z = 0, as generateParticles lays out a column) and p0 the equation of state's pressure at
 // rho0, its background pressure (read from the case's constant/physicalProperties: a -set of
