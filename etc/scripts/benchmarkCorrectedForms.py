@@ -3,11 +3,13 @@
 
     benchmarkCorrectedForms.py [--case damBreak2D | damBreakPressure2D] [--dx 0.02 ...] [--endTime 2.0]
                                [--threads 1] [--out benchmarks/correctedForms.csv] [--plainBelowLambda 0]
-                               [--corrections ...] [--forms ...] [--shifting ...]
+                               [--corrections ...] [--forms ...] [--shifting ...] [--dissipation ...]
 
 For each dx x correction x correctedForm (nonConservative adjoint reverse) x shifting (none
-deltaPlus), with correctedTerms (pressureGradient divergence densityGradient) (plain SPH:
-densityGradient only), runs the tutorial case in a scratch folder and records the time reached
+deltaPlus) x dissipation (deltaSPH: delta-SPH's density diffusion, delta 0.1, and Monaghan's
+viscosity, alpha 0.02; riemann: the Riemann solver's pressure diffusion and limited viscosity
+between fluid pairs), with correctedTerms (pressureGradient divergence densityGradient) (plain SPH:
+densityGradient only; riemann: without densityGradient, which only delta-SPH reads), runs the tutorial case in a scratch folder and records the time reached
 (a guard stop names the quantity), the wall time, particle-steps per second, the pressure noise
 (pressureNoise function object, mean of its rows at t = 0.2, 0.4, 0.8 s that were reached) and
   damBreak2D:          the surge-front error against Martin & Moyce (1952) over T in
@@ -33,8 +35,15 @@ import frontError  # noqa: E402
 import buchnerPressure  # noqa: E402
 
 
-def run(bindir, case, corr, form, shifting, dx, end, threads, plainBelowLambda):
-    terms = "(densityGradient)" if corr == "none" else "(pressureGradient divergence densityGradient)"
+DISSIPATION = {
+    "deltaSPH": ("{ type deltaSPH; delta 0.1; }", "{ alpha 0.02; }"),
+    "riemann": ("{ type riemann; }", "{ type riemann; walls no; }"),
+}
+
+
+def run(bindir, case, corr, form, shifting, dissipation, dx, end, threads, plainBelowLambda):
+    gradient = " densityGradient" if dissipation == "deltaSPH" else ""
+    terms = "(%s)" % gradient.strip() if corr == "none" else "(pressureGradient divergence%s)" % gradient
     correction = "{ type none; }" if corr == "none" else "{ type %s; maxConditionNumber 20; }" % corr
     sets = ["-set", "system/particleDict:dx=%g" % dx, "-set", "system/controlDict:endTime=%g" % end,
             "-set", "system/controlDict:writeInterval=0.1",
@@ -42,7 +51,9 @@ def run(bindir, case, corr, form, shifting, dx, end, threads, plainBelowLambda):
             "-set", "system/sphSchemes:correctedTerms=" + terms,
             "-set", "system/sphSchemes:correctedForm=" + form,
             "-set", "system/sphSchemes:shifting={ type %s; }" % shifting,
-            "-set", "system/sphSchemes:plainBelowLambda=%g" % plainBelowLambda]
+            "-set", "system/sphSchemes:plainBelowLambda=%g" % plainBelowLambda,
+            "-set", "system/sphSchemes:densityDiffusion=" + DISSIPATION[dissipation][0],
+            "-set", "system/sphSchemes:artificialViscosity=" + DISSIPATION[dissipation][1]]
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     subprocess.run([os.path.join(bindir, "generateParticles"), "-case", case] + sets, check=True,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
@@ -99,11 +110,12 @@ def main():
     ap.add_argument("--corrections", nargs="+", default=["none", "cspm", "kernelGradientCorrection", "fpm", "kgf"])
     ap.add_argument("--forms", nargs="+", default=["nonConservative", "adjoint", "reverse"])
     ap.add_argument("--shifting", nargs="+", default=["none", "deltaPlus"])
+    ap.add_argument("--dissipation", nargs="+", default=["deltaSPH", "riemann"], choices=sorted(DISSIPATION))
     a = ap.parse_args()
     bindir = os.path.join(os.environ.get("SPH_BUILD_DIR", os.path.join(project, "build")), "bin")
     commit = subprocess.run(["git", "-C", project, "rev-parse", "--short", "HEAD"], stdout=subprocess.PIPE,
                             text=True).stdout.strip()
-    fields = ["case", "correction", "form", "shifting", "plainBelowLambda", "dx", "endTime", "threads", "reached",
+    fields = ["case", "correction", "form", "shifting", "dissipation", "plainBelowLambda", "dx", "endTime", "threads", "reached",
               "guard", "wallTime", "particleStepsPerSecond", "pressureNoise", "frontError", "impactError",
               "meanError", "probeNoise", "commit", "date"]
     with open(a.out, "w", newline="") as f:
@@ -113,18 +125,22 @@ def main():
             for corr in a.corrections:
                 for form in (["nonConservative"] if corr == "none" else a.forms):
                     for shifting in a.shifting:
-                        case = tempfile.mkdtemp(prefix="sphForms")
-                        shutil.rmtree(case)
-                        shutil.copytree(os.path.join(project, "tutorials", "damBreakFoam", a.case), case)
-                        r = run(bindir, case, corr, form, shifting, dx, a.endTime, a.threads, a.plainBelowLambda)
-                        shutil.rmtree(case, ignore_errors=True)
-                        r.update({"case": a.case, "correction": corr, "form": form, "shifting": shifting,
-                                  "plainBelowLambda": a.plainBelowLambda, "dx": dx, "endTime": a.endTime,
-                                  "threads": a.threads, "commit": commit, "date": time.strftime("%Y-%m-%d")})
-                        w.writerow(r)
-                        f.flush()
-                        print(dx, corr, form, shifting, r["reached"], r["guard"], r.get("frontError", ""),
-                              r.get("impactError", ""), r.get("pressureNoise", ""), r["wallTime"], flush=True)
+                        for dissipation in a.dissipation:
+                            case = tempfile.mkdtemp(prefix="sphForms")
+                            shutil.rmtree(case)
+                            shutil.copytree(os.path.join(project, "tutorials", "damBreakFoam", a.case), case)
+                            r = run(bindir, case, corr, form, shifting, dissipation, dx, a.endTime, a.threads,
+                                    a.plainBelowLambda)
+                            shutil.rmtree(case, ignore_errors=True)
+                            r.update({"case": a.case, "correction": corr, "form": form, "shifting": shifting,
+                                      "dissipation": dissipation, "plainBelowLambda": a.plainBelowLambda, "dx": dx,
+                                      "endTime": a.endTime, "threads": a.threads, "commit": commit,
+                                      "date": time.strftime("%Y-%m-%d")})
+                            w.writerow(r)
+                            f.flush()
+                            print(dx, corr, form, shifting, dissipation, r["reached"], r["guard"],
+                                  r.get("frontError", ""), r.get("impactError", ""), r.get("probeNoise", ""),
+                                  r.get("pressureNoise", ""), r["wallTime"], flush=True)
 
 
 if __name__ == "__main__":

@@ -85,6 +85,16 @@ TEST(ArtificialViscosity, WithoutWallPairsASlidingBlockFeelsNoneAndWithThemTheFl
     EXPECT_LT(brake, -1.0) << "summed x acceleration from the wall pairs";
 }
 
+TEST(ArtificialViscosity, TheRiemannViscosityWithoutWallPairsLeavesASlidingBlockAlone)
+{
+    // Zhang, Hu & Adams's limited dissipation (type riemann) acts on compressing pairs only,
+    // and a uniformly sliding block has none: with walls no its rates are alpha 0's to the bit.
+    const auto none = accelerations("");
+    const auto riemann = accelerations("artificialViscosity { type riemann; walls no; }\n");
+    ASSERT_EQ(riemann.size(), 60u);
+    for (std::size_t i = 0; i < none.size(); ++i) EXPECT_EQ(riemann[i], none[i]) << "particle " << i;
+}
+
 TEST(ArtificialViscosity, WallsTakesYesOrNo)
 {
     const fs::path dir = writeCase("Bad", "artificialViscosity\n{\n    alpha 0.1;\n    walls maybe;\n}\n");

@@ -86,13 +86,14 @@ Real momentumScale(const FluidSystem<2>& s)
     return q;
 }
 
-std::string schemes(const std::string& correction, const std::string& form, const std::string& extra)
+std::string schemes(const std::string& correction, const std::string& form, const std::string& extra,
+                    const std::string& terms = "(pressureGradient divergence densityGradient)")
 {
     // dfpm: per-pair weights (no compact operators: the reverse-pair path), with its cut outside
     // the block (a cut through it separates two free blocks, both unstable).
     const std::string cut = correction == "dfpm" ? " discontinuity { type plane; point (1 0); normal (1 0); }" : "";
     return "correction { type " + correction + ";" + cut + " }\ncorrectedForm " + form
-           + ";\ncorrectedTerms (pressureGradient divergence densityGradient);\n" + extra;
+           + ";\ncorrectedTerms " + terms + ";\n" + extra;
 }
 
 struct Drift {
@@ -100,13 +101,17 @@ struct Drift {
     Real maxSpeed; // max |v| at the end
 };
 
+const char* const deltaSphDissipation = "densityDiffusion { type deltaSPH; delta 0.1; }\n"
+                                        "artificialViscosity { alpha 0.05; }\n";
+
 // The change of total momentum over `steps` steps.
-Drift momentumDrift(const std::string& correction, const std::string& form, int steps)
+Drift momentumDrift(const std::string& correction, const std::string& form, int steps,
+                    const std::string& dissipation = deltaSphDissipation)
 {
-    const fs::path dir = writeCase(correction + form,
-                                   schemes(correction, form,
-                                           "densityDiffusion { type deltaSPH; delta 0.1; }\n"
-                                           "artificialViscosity { alpha 0.05; }\n"));
+    // (The Riemann diffusion reads no density gradient.)
+    const std::string terms = dissipation == deltaSphDissipation ? "(pressureGradient divergence densityGradient)"
+                                                                 : "(pressureGradient divergence)";
+    const fs::path dir = writeCase(correction + form, schemes(correction, form, dissipation, terms));
     Case c(dir);
     FluidSystem<2> s = jitteredBlock();
     WcsphSolver<2> solver(c, s);
@@ -141,6 +146,20 @@ TEST_P(ConservativeForms, KeepTotalMomentumOver1000Steps)
     // are damped, not amplified (the adjoint form's are, see WcsphSolver.hpp).
     if (form == "reverse") EXPECT_LT(d.maxSpeed, 0.5) << correction;
 }
+
+class ReverseFormRiemann : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ReverseFormRiemann, KeepsTotalMomentumOver1000Steps)
+{
+    const std::string correction = GetParam();
+    const Drift d = momentumDrift(correction, "reverse", 1000,
+                                  "densityDiffusion { type riemann; }\nartificialViscosity { type riemann; }\n");
+    EXPECT_LT(d.relative, 1e-12) << correction;
+    EXPECT_LT(d.maxSpeed, 0.5) << correction;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryMatrixCorrection, ReverseFormRiemann,
+                         ::testing::Values("cspm", "kernelGradientCorrection", "fpm", "kgf", "dfpm"));
 
 INSTANTIATE_TEST_SUITE_P(EveryMatrixCorrection, ConservativeForms,
                          ::testing::Combine(::testing::Values("cspm", "kernelGradientCorrection", "fpm", "kgf",

@@ -26,9 +26,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path writeCase(const std::string& correction, double dx = 0.025)
+const char* const deltaSph = "densityDiffusion { type deltaSPH; delta 0.1; }\nartificialViscosity { alpha 0.02; }\n";
+const char* const riemann = "densityDiffusion { type riemann; }\nartificialViscosity { type riemann; }\n";
+
+fs::path writeCase(const std::string& correction, double dx = 0.025, const std::string& dissipation = deltaSph)
 {
-    const fs::path dir = fs::temp_directory_path() / ("sphHydrostatic" + correction + std::to_string(::getpid()));
+    const std::string tag = dissipation == deltaSph ? "" : "Riemann";
+    const fs::path dir = fs::temp_directory_path() / ("sphHydrostatic" + correction + tag + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir / "system");
     fs::create_directories(dir / "constant");
@@ -36,8 +40,7 @@ fs::path writeCase(const std::string& correction, double dx = 0.025)
     std::ofstream(dir / "system" / "sphSchemes")
         << "kernel { type cubicSpline; hOverDx 1.3; }\n"
         << "correction { type " << correction << "; }\n"
-        << "densityDiffusion { type deltaSPH; delta 0.1; }\n"
-        << "artificialViscosity { alpha 0.02; }\n";
+        << dissipation;
     std::ofstream(dir / "system" / "particleDict")
         << "dimension 2; dx " << dx << ";\n"
         << "fluid { blocks ( { min (0 0); max (0.5 0.5); } ); pressure hydrostatic; freeSurface 0.5; }\n"
@@ -76,13 +79,10 @@ void expectSameBits(const FluidSystem<2>& one, const FluidSystem<2>& two)
     }
 }
 
-class Hydrostatic : public ::testing::TestWithParam<std::string> {};
-
-} // namespace
-
-TEST_P(Hydrostatic, PressureStaysHydrostaticAndNoParticleCrossesAWall)
+// The column at rest after 0.5 s (about 3 acoustic crossings): hydrostatic pressure within 2%
+// in the interior, no particle through a wall, no motion.
+void expectColumnAtRest(const fs::path& dir)
 {
-    const fs::path dir = writeCase(GetParam());
     const FluidSystem<2> s = runColumn(dir, 0.5);
 
     const Real rho0 = 1000.0, g = 9.81, H = 0.5, dx = 0.025;
@@ -104,6 +104,22 @@ TEST_P(Hydrostatic, PressureStaysHydrostaticAndNoParticleCrossesAWall)
     }
     EXPECT_GT(interior, 200u);
     fs::remove_all(dir);
+}
+
+class Hydrostatic : public ::testing::TestWithParam<std::string> {};
+
+} // namespace
+
+TEST_P(Hydrostatic, PressureStaysHydrostaticAndNoParticleCrossesAWall)
+{
+    expectColumnAtRest(writeCase(GetParam()));
+}
+
+// The Riemann dissipation's pressure diffusion sees the walls' extrapolated (hydrostatic)
+// pressure, so a column at rest has nothing to diffuse next to the floor either.
+TEST_P(Hydrostatic, HoldsWithTheRiemannDissipation)
+{
+    expectColumnAtRest(writeCase(GetParam(), 0.025, riemann));
 }
 
 INSTANTIATE_TEST_SUITE_P(Corrections, Hydrostatic, ::testing::Values("none", "fpm", "kgf"));

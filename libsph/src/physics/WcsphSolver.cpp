@@ -38,17 +38,30 @@ void readSettings(Case& c, WcsphSettings& st, Real& rho0, Real& mu)
 
     const Dictionary& schemes = c.dict("system/sphSchemes");
     if (const Dictionary* d = schemes.findSubDict("densityDiffusion")) {
-        const std::string type = d->getChoice("type", {"none", "deltaSPH", "molteniColagrossi"}, "deltaSPH");
-        st.diffusion = type == "none" ? WcsphSettings::Diffusion::None
-                       : type == "deltaSPH" ? WcsphSettings::Diffusion::DeltaSph
-                                            : WcsphSettings::Diffusion::MolteniColagrossi;
-        st.delta = d->getOrDefault<Real>("delta", 0.1);
-        if (st.delta < 0) d->error("delta", "delta must not be negative");
-        d->checkUnknownKeys();
+        const std::string type =
+            d->getChoice("type", {"none", "deltaSPH", "molteniColagrossi", "riemann"}, "deltaSPH");
+        st.diffusion = type == "none"                ? WcsphSettings::Diffusion::None
+                       : type == "deltaSPH"          ? WcsphSettings::Diffusion::DeltaSph
+                       : type == "molteniColagrossi" ? WcsphSettings::Diffusion::MolteniColagrossi
+                                                     : WcsphSettings::Diffusion::Riemann;
+        if (st.diffusion == WcsphSettings::Diffusion::Riemann) {
+            d->checkUnknownKeys({"type"});
+        } else {
+            st.delta = d->getOrDefault<Real>("delta", 0.1);
+            if (st.delta < 0) d->error("delta", "delta must not be negative");
+            d->checkUnknownKeys();
+        }
     }
     if (const Dictionary* d = schemes.findSubDict("artificialViscosity")) {
-        st.alpha = d->get<Real>("alpha");
-        if (st.alpha < 0) d->error("alpha", "alpha must not be negative");
+        const std::string type = d->getChoice("type", {"monaghan", "riemann"}, "monaghan");
+        if (type == "riemann") {
+            st.viscosity = WcsphSettings::Viscosity::Riemann;
+            st.eta = d->getOrDefault<Real>("eta", 3.0);
+            if (!(st.eta > 0)) d->error("eta", "eta must be positive");
+        } else {
+            st.alpha = d->get<Real>("alpha");
+            if (st.alpha < 0) d->error("alpha", "alpha must not be negative");
+        }
         // walls no: fluid pairs only. The walls' no-slip velocity in Monaghan's term is a friction
         // that slows a surge along the floor (the wall-pressure dam break's impact, alpha 0.1:
         // 18% late with wall pairs, 0.4% early without); DualSPHysics's ViscoBoundFactor 0.
@@ -67,6 +80,17 @@ void readSettings(Case& c, WcsphSettings& st, Real& rho0, Real& mu)
             else schemes.error("correctedTerms", "Unknown corrected term '" + t + "'",
                                "valid: divergence densityGradient pressureGradient viscosity" + didYouMean(t, valid));
         }
+    }
+
+    // The Riemann diffusion reads no density gradient (delta-SPH's term does): with it, the
+    // default correctedTerms leaves the density gradient out, and naming it is an error.
+    if (st.diffusion == WcsphSettings::Diffusion::Riemann && st.correctDensityGradient) {
+        if (schemes.found("correctedTerms")) {
+            schemes.error("correctedTerms", "densityGradient is read by densityDiffusion deltaSPH only",
+                          "with densityDiffusion { type riemann; } leave it out, e.g. correctedTerms "
+                          "(pressureGradient divergence)");
+        }
+        st.correctDensityGradient = false;
     }
 
     st.plainBelowLambda = schemes.getOrDefault<Real>("plainBelowLambda", 0.0);
@@ -565,7 +589,8 @@ void WcsphSolver<Dim>::beginPrepare()
     v_.resize(n);
     vNew_.resize(n);
     // The corrected divergence reads the walls' tangential fluid velocity (wallSource).
-    if (nw > 0 && correction_->usesMatrices() && settings_.correctDivergence) wallSlip_.resize(nw);
+    const bool riemannWalls = settings_.viscosity == WcsphSettings::Viscosity::Riemann && settings_.alphaWalls;
+    if (nw > 0 && ((correction_->usesMatrices() && settings_.correctDivergence) || riemannWalls)) wallSlip_.resize(nw);
     else wallSlip_.clear();
     corrected_ = correction_->usesMatrices()
                  && (settings_.correctDivergence || settings_.correctDensityGradient || settings_.correctPressureGradient);
@@ -731,7 +756,7 @@ void WcsphSolver<Dim>::momentum(std::size_t first, std::size_t count)
 {
     const bool gravity = s_.gravity.squaredNorm() > 0;
     const bool walls = s_.wall.size() > 0;
-    dispatchBool(settings_.alpha > 0, [&](auto A) {
+    dispatchBool(settings_.alpha > 0 || settings_.viscosity == WcsphSettings::Viscosity::Riemann, [&](auto A) {
         dispatchBool(settings_.mu > 0, [&](auto L) {
             dispatchBool(walls, [&](auto Wl) {
                 dispatchBool(gravity, [&](auto G) {
@@ -759,7 +784,8 @@ void WcsphSolver<Dim>::addSurfaceForce()
 template <int Dim>
 void WcsphSolver<Dim>::continuity(std::size_t first, std::size_t count, const Vec<Dim>* v)
 {
-    const bool diffusion = settings_.diffusion != WcsphSettings::Diffusion::None && settings_.delta > 0;
+    const bool diffusion = settings_.diffusion == WcsphSettings::Diffusion::Riemann ||
+                           (settings_.diffusion != WcsphSettings::Diffusion::None && settings_.delta > 0);
     const bool walls = s_.wall.size() > 0;
     dispatchBool(diffusion, [&](auto D) {
         dispatchBool(walls, [&](auto Wl) {
@@ -1201,6 +1227,8 @@ void WcsphSolver<Dim>::momentumPass(std::size_t first, std::size_t count)
     const Real twoMu = 2.0 * settings_.mu;
     const Real alpha = settings_.alpha;
     const bool alphaWalls = settings_.alphaWalls;
+    const bool riemann = settings_.viscosity == WcsphSettings::Viscosity::Riemann;
+    const Real riemannEta = settings_.eta;
     const Vec<Dim> g = s_.gravity;
     // How the pressure force's gradient is formed, a template parameter as Grad is for the density
     // gradient: the loop carries only that form's sums. (At run time, the unused sums kept the
@@ -1258,9 +1286,27 @@ void WcsphSolver<Dim>::momentumPass(std::size_t first, std::size_t count)
                 const Real r2 = d.squaredNorm();
                 const Real xv = -vij.dot(d); // x_ij . v_ij
                 if constexpr (Artificial) {
-                    // Monaghan (1992), approaching pairs only (and fluid pairs only with walls no)
-                    if (xv < 0 && (alphaWalls || !(Walls && j >= nf))) {
-                        // Pi_ij = -alpha c0 mu_ij / rho_ij, mu_ij = h x.v / (r^2 + eta^2): one
+                    const bool wallPair = Walls && j >= nf;
+                    if (riemann) {
+                        // The linearised Riemann solver's p* - (p_i + p_j)/2 = rho_ij beta dU / 2
+                        // (Zhang, Hu & Adams 2017), dU = (v_i - v_j) . e_ij > 0 compressing,
+                        // e_ij = (x_j - x_i)/r; the limiter beta = min(eta dU, c0) keeps it off
+                        // slow, smooth flow. Its pair force (2 p* in the pressure force's place)
+                        // is antisymmetric: momentum is conserved, energy dissipated. A wall
+                        // moves with the tangential part of the fluid's velocity next to it
+                        // (wallSlip_): it damps the approach, not the flow along it.
+                        Real dU = -xv;
+                        if constexpr (Walls) {
+                            if (wallPair) dU = alphaWalls ? (vi - wallSlip_[j - nf]).dot(d) : 0.0;
+                        }
+                        dU /= std::sqrt(r2);
+                        if (dU > 0) {
+                            const Real beta = std::min(riemannEta * dU, c0);
+                            a -= (mj * 0.5 * (rhoi + rhoj) * beta * dU / (rhoi * rhoj)) * gw;
+                        }
+                    } else if (xv < 0 && (alphaWalls || !wallPair)) {
+                        // Monaghan (1992), approaching pairs only (and fluid pairs only with walls
+                        // no): Pi_ij = -alpha c0 mu_ij / rho_ij, mu_ij = h x.v / (r^2 + eta^2), one
                         // division (two in a row held the pass up).
                         const Real piij = -alpha * c0 * h * xv / ((r2 + eta2) * (0.5 * (rhoi + rhoj)));
                         a -= (mj * piij) * gw;
@@ -1300,6 +1346,8 @@ void WcsphSolver<Dim>::continuityPass(std::size_t first, std::size_t count, cons
     const Real eta2 = 0.01 * h_ * h_;
     const Real diffusionCoefficient = settings_.delta * h_ * eos_->c0();
     const bool deltaSph = settings_.diffusion == WcsphSettings::Diffusion::DeltaSph;
+    const bool riemann = settings_.diffusion == WcsphSettings::Diffusion::Riemann;
+    const Real c0 = eos_->c0();
     using Ops = GradientOperators<Dim>;
     using SumsOfVelocity = Eigen::Matrix<Real, Ops::columns, Dim>;
     PairScratch scratch;
@@ -1333,7 +1381,18 @@ void WcsphSolver<Dim>::continuityPass(std::size_t first, std::size_t count, cons
                 divV += gradientWeight<Grad>(tp, kk).dot(vj - vi);
             }
             if constexpr (Diffusion) {
-                if (!Walls || j < nf) { // density diffusion between fluid particles only
+                if (riemann) {
+                    // The Riemann solver's u* - (u_L + u_R)/2 = (p_L - p_R) / (2 rho_ij c0) along
+                    // e_ij in the continuity equation 2 rho_i sum_j V_j (v_i - v*) . grad W:
+                    // -rho_i/(rho_ij c0) sum_j V_j (p_i - p_j) e_ij . grad W_ij, a pressure
+                    // diffusion (e_ij . grad W_ij = d . grad W / r >= 0). With the walls too:
+                    // their extrapolated pressure carries the hydrostatic gradient, so a particle
+                    // at rest on the floor sees no difference to diffuse (fluid pairs alone took
+                    // one next to the floor below 0.7 rho0 at a surge front, dx 0.01).
+                    const Vec<Dim> d = tp.dx[kk];
+                    const Real eGradW = d.dot(tp.gradW[kk]) / std::sqrt(d.squaredNorm());
+                    diffusion -= tp.V[kk] * (p_[ii] - p_[j]) * eGradW / (0.5 * (rhoi + rho_[j]) * c0);
+                } else if (!Walls || j < nf) { // density diffusion between fluid particles only
                     const Vec<Dim> d = tp.dx[kk];
                     Vec<Dim> psi = (2.0 * (rho_[j] - rhoi) / (d.squaredNorm() + eta2)) * d;
                     if (deltaSph) psi -= gradRho[ii] + gradRho[j];
@@ -1342,7 +1401,7 @@ void WcsphSolver<Dim>::continuityPass(std::size_t first, std::size_t count, cons
             }
         }
         if constexpr (Grad == Operators) divV += (ops_.G[ii] * sumV).trace(); // sum_a d v_a / d x_a
-        drhoOut[ii] = -rhoi * divV + (Diffusion ? diffusionCoefficient * diffusion : 0.0);
+        drhoOut[ii] = -rhoi * divV + (Diffusion ? (riemann ? rhoi * diffusion : diffusionCoefficient * diffusion) : 0.0);
     }
 }
 

@@ -106,10 +106,17 @@ struct SPH_EXPORT WcsphSettings {
     Real rho0 = 1000.0;
     Real mu = 0.0;                    // dynamic viscosity (Morris et al. 1997 laminar term)
     // system/sphSchemes
-    enum class Diffusion { None, DeltaSph, MolteniColagrossi };
+    // densityDiffusion type: riemann is the pressure-difference dissipation of a linearised
+    // Riemann solver (Zhang, Hu & Adams 2017), which has no delta.
+    enum class Diffusion { None, DeltaSph, MolteniColagrossi, Riemann };
     Diffusion diffusion = Diffusion::DeltaSph;
     Real delta = 0.1;
+    // artificialViscosity type monaghan (alpha) or riemann (eta: the Riemann solver's
+    // low-dissipation limiter, Zhang, Hu & Adams 2017)
+    enum class Viscosity { Monaghan, Riemann };
+    Viscosity viscosity = Viscosity::Monaghan;
     Real alpha = 0.0;                 // Monaghan artificial viscosity (0 = off)
+    Real eta = 3.0;                   // riemann: beta = min(eta max(U_L - U_R, 0), c0)
     bool alphaWalls = true;           // artificialViscosity walls: also fluid-wall pairs (no: fluid only)
     bool correctDivergence = false;       // correctedTerms (densityGradient) by default
     bool correctDensityGradient = true;
