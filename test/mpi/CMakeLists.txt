@@ -4,7 +4,8 @@ if(NOT MPIEXEC_EXECUTABLE)
     message(STATUS "mpiexec not found (openmpi-bin): the MPI tests are not added")
     return()
 endif()
-add_executable(sphMpiTests testMpiMain.cpp testMpiDecomposition.cpp testMpiParallelIO.cpp)
+add_executable(sphMpiTests testMpiMain.cpp testMpiDecomposition.cpp testMpiParallelIO.cpp
+                           testMpiHalo.cpp testMpiMigration.cpp)
 target_link_libraries(sphMpiTests PRIVATE sph::sph GTest::gtest
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOXMLParser)
 foreach(np 2 3)

@@ -4,6 +4,9 @@
 
 #include "sph/core/Error.hpp"
 
+#include <climits>
+#include <cstring>
+#include <string>
 #include <type_traits>
 
 #if defined(SPH_HAVE_MPI)
@@ -82,6 +85,80 @@ void Communicator::barrier() const
 #if defined(SPH_HAVE_MPI)
     if (mpi_) MPI_Barrier(MPI_COMM_WORLD);
 #endif
+}
+
+void Communicator::checkPerRank(std::size_t n, const char* what) const
+{
+    if (n != std::size_t(size_)) {
+        throw Error(std::string("Communicator::") + what + ": " + std::to_string(n) + " given, one per process ("
+                    + std::to_string(size_) + ") expected");
+    }
+}
+
+std::vector<std::size_t> Communicator::exchangeCounts(const std::vector<std::size_t>& sendCounts) const
+{
+    checkPerRank(sendCounts.size(), "exchangeCounts: send counts");
+#if defined(SPH_HAVE_MPI)
+    if (mpi_) {
+        std::vector<unsigned long long> send(sendCounts.begin(), sendCounts.end()), recv(send.size());
+        MPI_Alltoall(send.data(), 1, MPI_UNSIGNED_LONG_LONG, recv.data(), 1, MPI_UNSIGNED_LONG_LONG, MPI_COMM_WORLD);
+        return std::vector<std::size_t>(recv.begin(), recv.end());
+    }
+#endif
+    return sendCounts;
+}
+
+// MPI_Alltoallv rather than point-to-point messages to the neighbours alone: one call, no
+// deadlock to design against, and the receive order (by rank) comes for free. Its cost grows with
+// the number of processes (every pair exchanges a count, even zero), which is negligible at the
+// few processes a run has so far; a run on hundreds would switch this function to
+// MPI_Isend/MPI_Irecv between the processes with non-zero counts, callers unchanged.
+void Communicator::exchangeBytes(const void* send, const std::vector<std::size_t>& sendCounts, void* recv,
+                                 const std::vector<std::size_t>& recvCounts, std::size_t bytes) const
+{
+#if defined(SPH_HAVE_MPI)
+    if (mpi_) {
+        // Counts in entries of one contiguous type of `bytes` bytes: MPI's int counts then limit
+        // the entries, not the bytes, to 2^31 - 1 per process.
+        auto displacements = [](const std::vector<std::size_t>& counts, std::vector<int>& c, std::vector<int>& d) {
+            std::size_t at = 0;
+            for (std::size_t n : counts) {
+                if (n > std::size_t(INT_MAX) || at > std::size_t(INT_MAX) - n) {
+                    throw Error("Communicator::exchange: more than 2^31 - 1 entries to or from one process");
+                }
+                c.push_back(int(n));
+                d.push_back(int(at));
+                at += n;
+            }
+        };
+        std::vector<int> sc, sd, rc, rd;
+        displacements(sendCounts, sc, sd);
+        displacements(recvCounts, rc, rd);
+        MPI_Datatype type;
+        MPI_Type_contiguous(int(bytes), MPI_BYTE, &type);
+        MPI_Type_commit(&type);
+        MPI_Alltoallv(send, sc.data(), sd.data(), type, recv, rc.data(), rd.data(), type, MPI_COMM_WORLD);
+        MPI_Type_free(&type);
+        return;
+    }
+#endif
+    // Alone: what this process sends itself is what it receives.
+    if (sendCounts[0] != recvCounts[0]) {
+        throw Error("Communicator::exchange: " + std::to_string(sendCounts[0]) + " entries sent but "
+                    + std::to_string(recvCounts[0]) + " expected back on one process");
+    }
+    if (sendCounts[0] > 0) std::memcpy(recv, send, sendCounts[0] * bytes);
+}
+
+void Communicator::allGatherBytes(const void* value, void* out, std::size_t bytes) const
+{
+#if defined(SPH_HAVE_MPI)
+    if (mpi_) {
+        MPI_Allgather(value, int(bytes), MPI_BYTE, out, int(bytes), MPI_BYTE, MPI_COMM_WORLD);
+        return;
+    }
+#endif
+    std::memcpy(out, value, bytes);
 }
 
 bool MpiSession::available()

@@ -9,9 +9,20 @@
 #include "sph/core/Export.hpp"
 #include "sph/core/Types.hpp"
 
+#include <cstddef>
+#include <type_traits>
 #include <vector>
 
 namespace sph {
+
+// Whether a T travels between processes as its bytes: trivially copyable types, and Eigen's
+// fixed-size matrices (Vec, Mat: a plain array of scalars, which Eigen 3.4's user-written copy
+// constructor hides from std::is_trivially_copyable).
+template <class T>
+struct IsBitwise : std::is_trivially_copyable<T> {};
+template <class S, int R, int C, int O, int MR, int MC>
+struct IsBitwise<Eigen::Matrix<S, R, C, O, MR, MC>>
+    : std::bool_constant<R != Eigen::Dynamic && C != Eigen::Dynamic && std::is_arithmetic_v<S>> {};
 
 class SPH_EXPORT Communicator {
 public:
@@ -35,8 +46,32 @@ public:
     void max(std::vector<Real>& values) const;
     void barrier() const;
 
+    // All-to-all of plain arrays (IsBitwise<T>): sendPerRank[r] goes to process r (one array per
+    // process, this one's included); returns what every process sent this one, concatenated in
+    // rank order, and in receivedPerRank (if given) how many entries came from each.
+    template <class T>
+    std::vector<T> exchange(const std::vector<std::vector<T>>& sendPerRank,
+                            std::vector<std::size_t>* receivedPerRank = nullptr) const;
+    // How many entries each process sends this one, given how many this one sends each.
+    std::vector<std::size_t> exchangeCounts(const std::vector<std::size_t>& sendCounts) const;
+    // The same with the counts known both ways (a halo's are fixed between neighbour rebuilds, so
+    // each field costs one message round): send holds sendCounts[0] entries for process 0, then
+    // sendCounts[1] for process 1, ...; recv receives recvCounts[r] from each process r, in rank
+    // order.
+    template <class T>
+    void exchange(const T* send, const std::vector<std::size_t>& sendCounts, T* recv,
+                  const std::vector<std::size_t>& recvCounts) const;
+    // Every process's value (IsBitwise<T>), in rank order.
+    template <class T>
+    std::vector<T> allGather(const T& value) const;
+
 private:
     Communicator(int rank, int size, bool mpi) : rank_(rank), size_(size), mpi_(mpi) {}
+    // sph::Error unless `n` (the length of a per-process argument of `what`) is size().
+    void checkPerRank(std::size_t n, const char* what) const;
+    void exchangeBytes(const void* send, const std::vector<std::size_t>& sendCounts, void* recv,
+                       const std::vector<std::size_t>& recvCounts, std::size_t bytes) const;
+    void allGatherBytes(const void* value, void* out, std::size_t bytes) const;
     int rank_ = 0, size_ = 1;
     bool mpi_ = false;
     friend class MpiSession;
@@ -55,5 +90,44 @@ public:
     MpiSession(const MpiSession&) = delete;
     MpiSession& operator=(const MpiSession&) = delete;
 };
+
+template <class T>
+std::vector<T> Communicator::exchange(const std::vector<std::vector<T>>& sendPerRank,
+                                      std::vector<std::size_t>* receivedPerRank) const
+{
+    checkPerRank(sendPerRank.size(), "exchange: arrays to send");
+    std::vector<std::size_t> sendCounts;
+    std::vector<T> send;
+    for (const std::vector<T>& part : sendPerRank) {
+        sendCounts.push_back(part.size());
+        send.insert(send.end(), part.begin(), part.end());
+    }
+    const std::vector<std::size_t> recvCounts = exchangeCounts(sendCounts);
+    std::size_t total = 0;
+    for (std::size_t c : recvCounts) total += c;
+    std::vector<T> recv(total);
+    exchange(send.data(), sendCounts, recv.data(), recvCounts);
+    if (receivedPerRank) *receivedPerRank = recvCounts;
+    return recv;
+}
+
+template <class T>
+void Communicator::exchange(const T* send, const std::vector<std::size_t>& sendCounts, T* recv,
+                            const std::vector<std::size_t>& recvCounts) const
+{
+    static_assert(IsBitwise<T>::value, "Communicator::exchange: plain values only (IsBitwise)");
+    checkPerRank(sendCounts.size(), "exchange: send counts");
+    checkPerRank(recvCounts.size(), "exchange: receive counts");
+    exchangeBytes(send, sendCounts, recv, recvCounts, sizeof(T));
+}
+
+template <class T>
+std::vector<T> Communicator::allGather(const T& value) const
+{
+    static_assert(IsBitwise<T>::value, "Communicator::allGather: plain values only (IsBitwise)");
+    std::vector<T> out(static_cast<std::size_t>(size_));
+    allGatherBytes(&value, out.data(), sizeof(T));
+    return out;
+}
 
 } // namespace sph
