@@ -3,7 +3,7 @@
 
     plotCorrectedForms.py CSV [CSV ...] --out FILE.png
 
-One panel per CSV: wall time on the x axis; the case's accuracy metric (damBreak2D: the surge
+One panel per CSV and dx: wall time on the x axis; the case's accuracy metric (damBreak2D: the surge
 front error; damBreakPressure2D: |impact T error| and the probe noise) on the y axis, one marker
 per scheme that reached the end time (the others are printed with the time reached).
 """
@@ -18,7 +18,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 def label(r):
     s = r["correction"] if r["correction"] == "none" else "%s %s" % (r["correction"], r["form"])
-    return s + (" + shift" if r["shifting"] != "none" else "")
+    s += " + shift" if r["shifting"] != "none" else ""
+    return s + (", " + r["dissipation"] if r.get("dissipation") else "")
 
 
 def main():
@@ -26,26 +27,30 @@ def main():
     ap.add_argument("csv", nargs="+")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
-    fig, axes = plt.subplots(1, len(a.csv), figsize=(6.5 * len(a.csv), 4.2), squeeze=False)
-    for ax, path in zip(axes[0], a.csv):
+    panels = []
+    for path in a.csv:
         rows = list(csv.DictReader(open(path)))
+        for dx in sorted({r["dx"] for r in rows}, key=float, reverse=True):
+            panels.append((path, [r for r in rows if r["dx"] == dx]))
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 4.2), squeeze=False)
+    for ax, (path, rows) in zip(axes[0], panels):
         case = rows[0].get("case", "damBreak2D") or "damBreak2D"
-        for r in rows:
-            done = abs(float(r["reached"]) - float(r["endTime"])) < 1e-3
-            if not done:
-                continue
-            t = float(r["wallTime"])
+        colours = plt.get_cmap("tab20").colors
+        for k, r in enumerate(r for r in rows if abs(float(r["reached"]) - float(r["endTime"])) < 1e-3):
+            t, c = float(r["wallTime"]), colours[(2 * k) % 20]
             if case == "damBreakPressure2D":
-                ax.plot(t, abs(float(r["impactError"])), "o", label=label(r) + " (impact)")
-                ax.plot(t, float(r["probeNoise"]), "x", label=label(r) + " (probe noise)")
+                # One colour a scheme: o the impact's |T error|, x the probe noise.
+                ax.plot(t, abs(float(r["impactError"])), "o", color=c, label=label(r))
+                ax.plot(t, float(r["probeNoise"]), "x", color=c, ms=8)
             else:
-                ax.plot(t, float(r["frontError"]), "o", label=label(r))
+                ax.plot(t, float(r["frontError"]), "o", color=c, label=label(r))
         stopped = ["%s: %.2f s" % (label(r), float(r["reached"])) for r in rows
                    if abs(float(r["reached"]) - float(r["endTime"])) >= 1e-3]
         ax.set_xlabel("wall time (s, %s thread)" % rows[0]["threads"])
         ax.set_ylabel("relative error / noise")
         ax.set_yscale("log")
-        ax.set_title("%s, dx %s, to %s s" % (case, rows[0]["dx"], rows[0]["endTime"]))
+        what = ": o |impact error|, x noise" if case == "damBreakPressure2D" else ""
+        ax.set_title("%s, dx %s, to %s s%s" % (case, rows[0]["dx"], rows[0]["endTime"], what))
         ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
         if stopped:

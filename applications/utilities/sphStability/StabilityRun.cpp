@@ -195,8 +195,9 @@ Child startRun(const Driver& d, const RunSettings& s, RunResult& failed)
                            "-set", "system/sphSolution:timeStep/cfl=" + num(s.cfl),
                            "-set", "system/controlDict:endTime=" + num(d.endTime)});
     // Plain SPH provides no corrected pressure gradient or divergence (an error): its runs
-    // correct nothing, whatever the case's correctedTerms.
-    if (s.correction == "none") run.insert(run.end(), {"-set", "system/sphSchemes:correctedTerms=(densityGradient)"});
+    // correct nothing, whatever the case's correctedTerms (an empty list suits every density
+    // diffusion; the Riemann one rejects densityGradient).
+    if (s.correction == "none") run.insert(run.end(), {"-set", "system/sphSchemes:correctedTerms=()"});
     for (const std::string& e : d.extraSets) run.insert(run.end(), {"-set", e});
     return {spawn(d.binDir / d.application, run, dir / ("log." + d.application)), now()};
 }
