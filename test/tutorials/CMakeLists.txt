@@ -50,8 +50,9 @@ set_tests_properties(regression.dropletSolver.squareDropletRounds PROPERTIES LAB
 set_tests_properties(tutorial.dropletSolver.squareDroplet PROPERTIES FIXTURES_SETUP squareDroplet)
 
 # The wall-pressure dam break (Buchner 2002), coarse (dx 0.02 = H/30) and short (t = 0.9 s,
-# T = 3.6): the fully corrected default scheme (kgf, reverse form, shifting) runs through the
-# impact, which arrives within 3% of the experiment's T (P first above 0.3; measured -0.5%).
+# T = 3.6): the fully corrected default scheme (kgf, reverse form, shifting, Riemann dissipation)
+# runs through the impact, which arrives within 3% of the experiment's T (P first above 0.3;
+# measured +2.3%).
 sph_add_tutorial_test(damBreakFoam.damBreakPressure2D tutorials/damBreakFoam/damBreakPressure2D TIMEOUT 600
     ARGS -set system/controlDict:endTime=0.9 -set system/particleDict:dx=0.02)
 add_test(NAME regression.damBreakFoam.impactAgainstBuchner

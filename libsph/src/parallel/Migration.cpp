@@ -5,6 +5,7 @@
 
 #include "sph/core/Error.hpp"
 #include "sph/parallel/ExchangePlan.hpp"
+#include "SetFields.hpp"
 
 #include <set>
 #include <string>
@@ -21,16 +22,7 @@ void agree(const std::string& problem, const Communicator& comm)
                 + " (process " + std::to_string(comm.rank()) + ")");
 }
 
-// Every field with its name: position and id, then the writers' lists (built-ins, then named).
-template <int Dim, class F>
-void forEachField(ParticleSet<Dim>& set, F&& f)
-{
-    f(std::string("position"), set.position);
-    f(std::string("id"), set.id);
-    for (auto& [name, field] : set.scalarFields()) f(name, *field);
-    for (auto& [name, field] : set.vectorFields()) f(name, *field);
-    for (auto& [name, field] : set.integerFields()) f(name, *field);
-}
+using parallel::forEachField;
 
 // The named fields (those has*() knows) of every process, each sent as its kind (s, v or i) and
 // name: those this process lacks are created if it has no particles, else they are a problem.

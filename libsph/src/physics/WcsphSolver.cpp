@@ -331,6 +331,12 @@ StepReport WcsphSolver<Dim>::stableStep() const
             amax2 = std::max(amax2, a[std::size_t(i)].squaredNorm());
         }
     }
+    return stableStep(vmax2, amax2);
+}
+
+template <int Dim>
+StepReport WcsphSolver<Dim>::stableStep(Real vmax2, Real amax2) const
+{
     StepReport r{settings_.cfl * h_ / (eos_->c0() + std::sqrt(vmax2)), "cfl"};
     const Real nu = settings_.mu / settings_.rho0;
     if (nu > 0) {

@@ -197,6 +197,9 @@ public:
 
     // The largest stable step of the current state and which limit decides it.
     StepReport stableStep() const;
+    // The same for given maxima of |v|^2 and |a|^2: a -parallel run's, over the particles of
+    // every process (the halo's rates are not complete, see sph/parallel/DistributedSystem.hpp).
+    StepReport stableStep(Real vmax2, Real amax2) const;
 
     // One step of size dt; atStart and atEnd (if given) ride on its first and last passes over
     // the fluid.
