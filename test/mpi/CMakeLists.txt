@@ -15,3 +15,10 @@ foreach(np 2 3)
     set_tests_properties(mpi.np${np} PROPERTIES LABELS mpi TIMEOUT 120
                          ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
+
+# damBreakFoam -parallel on 1, 2 and (restarted) 3 processes: the function-object files match,
+# VTK reads the .pvd as one data set.
+add_test(NAME mpi.damBreakFoamParallel
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallelRun.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/parallelRun ${MPIEXEC_EXECUTABLE})
+set_tests_properties(mpi.damBreakFoamParallel PROPERTIES LABELS mpi TIMEOUT 300)

@@ -5,13 +5,16 @@
 #include "sph/core/Error.hpp"
 #include "sph/core/Registry.hpp"
 #include "sph/core/ThreadAdapter.hpp"
+#include "sph/parallel/Communicator.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <iterator>
+#include <memory>
 
 #include <unistd.h>
 
@@ -136,6 +139,17 @@ int runApplication(Arguments& args, int argc, const char* const* argv,
             std::cout << args.application() << " (libsph " << buildInfo::version << ")\n";
             return 0;
         }
+        // -parallel: MPI for the rest of the run (an error naming how to build with MPI if libsph
+        // has none); the master alone writes the log.
+        std::unique_ptr<MpiSession> mpi;
+        if (args.parallel()) {
+            int ac = argc;
+            char** av = const_cast<char**>(argv);
+            mpi = std::make_unique<MpiSession>(ac, av);
+            if (!Communicator::world().master() && !std::freopen("/dev/null", "w", stdout)) {
+                throw Error("-parallel: cannot silence the log of process " + std::to_string(Communicator::world().rank()));
+            }
+        }
         Case c(args);
         if (!args.list().empty()) {
             listModels(args.list(), std::cout);
@@ -143,6 +157,7 @@ int runApplication(Arguments& args, int argc, const char* const* argv,
         }
         std::cout << args.application() << " (libsph " << buildInfo::version << ")\n"
                   << "threads   : " << threads << "\n"
+                  << (mpi ? "processes : " + std::to_string(Communicator::world().size()) + " (-parallel)\n" : std::string())
                   << "waitPolicy: " << policy << "\n\n";
         const int rc = body(c, args);
         if (rc == 0) {

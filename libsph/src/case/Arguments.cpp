@@ -29,6 +29,7 @@ po::options_description describe(const std::string& application,
          "list the registered models of a family (kernels, ...) with summary and origin")
         ("threads", po::value<std::string>()->value_name("N"),
          "OpenMP threads (default: OMP_NUM_THREADS, else all cores)")
+        ("parallel", "run on the processes of mpirun (MPI; system/decomposeParDict)")
         ("help", "print this help and exit")
         ("version", "print the version and exit");
     for (const auto& [name, valueName, help, flag] : extras) {
@@ -129,6 +130,7 @@ void Arguments::parse(int argc, const char* const* argv)
     }
     if (vm.count("list")) list_ = vm["list"].as<std::string>();
     if (vm.count("threads")) threads_ = parseThreads(vm["threads"].as<std::string>());
+    parallel_ = vm.count("parallel") != 0;
     help_ = vm.count("help") != 0;
     version_ = vm.count("version") != 0;
     for (const auto& e : extras_) {

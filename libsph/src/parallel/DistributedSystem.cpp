@@ -84,6 +84,13 @@ std::size_t DistributedSystem<Dim>::ownedFluid() const
 }
 
 template <int Dim>
+std::size_t DistributedSystem<Dim>::ownedWall() const
+{
+    const std::vector<int>& owner = s_.wall.integer("owner");
+    return std::size_t(std::count(owner.begin(), owner.end(), comm_.rank()));
+}
+
+template <int Dim>
 void DistributedSystem<Dim>::maxima(Real& vmax2, Real& amax2) const
 {
     const ParticleSet<Dim>& f = s_.fluid;
@@ -129,6 +136,21 @@ void DistributedSystem<Dim>::addHalo()
     const HaloExchange<Dim> wallHalo(s_.wall.position, boxes, width_, comm_);
     appendHalo(s_.fluid, fluidHalo, comm_);
     appendHalo(s_.wall, wallHalo, comm_);
+}
+
+template <int Dim>
+FluidSystem<Dim> DistributedSystem<Dim>::gathered() const
+{
+    FluidSystem<Dim> all = s_;
+    for (ParticleSet<Dim>* set : {&all.fluid, &all.wall}) {
+        keepOwned(*set, comm_.rank());
+        migrate(*set, std::vector<int>(set->size(), 0), comm_);
+        std::vector<std::size_t> order(set->size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return set->id[a] < set->id[b]; });
+        set->permute(order);
+    }
+    return all;
 }
 
 template class DistributedSystem<1>;

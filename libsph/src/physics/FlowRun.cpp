@@ -10,6 +10,9 @@
 #include "sph/functionObjects/FunctionObject.hpp"
 #include "sph/io/ParticleIO.hpp"
 #include "sph/io/PvdSeries.hpp"
+#include "sph/parallel/Communicator.hpp"
+#include "sph/parallel/Decomposition.hpp"
+#include "sph/parallel/DistributedSystem.hpp"
 #include "sph/particles/Periodicity.hpp"
 #include "sph/physics/WcsphSolver.hpp"
 
@@ -17,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #ifdef _OPENMP
@@ -169,6 +173,24 @@ Vec<Dim> readGravity(Case& c)
     return out;
 }
 
+// What -parallel runs do not do yet (sph/parallel/DistributedSystem.hpp): an error naming the
+// entry, before anything is decomposed.
+template <int Dim>
+void checkParallelSupport(Case& c, const FluidSystem<Dim>& s, bool surfaceTension)
+{
+    const Dictionary& schemes = c.dict("system/sphSchemes");
+    if (const Dictionary* d = schemes.findSubDict("shifting")) {
+        if (d->getOrDefault<std::string>("type", "none") != "none") {
+            d->error("type", "particle shifting is not yet available in -parallel runs",
+                     "run without -parallel, or with shifting { type none; }");
+        }
+    }
+    if (surfaceTension) throw Error("-parallel: surface tension is not yet available in parallel runs");
+    if (s.periodic.any()) {
+        c.dict("system/particleDict").error("periodic", "periodic domains are not yet available in -parallel runs");
+    }
+}
+
 } // namespace
 
 template <int Dim>
@@ -196,7 +218,28 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     std::unique_ptr<SurfaceForce<Dim>> surface;
     if (surfaceForce) surface = surfaceForce(c, s);
     if (surface) solver.setSurfaceForce(surface.get());
+    // -parallel (mpirun): the master's particles are decomposed over the processes, each steps
+    // its own plus a halo (sph/parallel/DistributedSystem.hpp).
+    const Communicator& comm = Communicator::world();
+    std::unique_ptr<DistributedSystem<Dim>> distributed;
+    if (comm.size() > 1) {
+        const DecompositionSettings d = readDecomposition(c, comm.size());
+        checkParallelSupport(c, s, bool(surface));
+        if (!comm.master()) {
+            s.fluid.resize(0);
+            s.wall.resize(0);
+        }
+        const Real radius = solver.kernel().support() * solver.h();
+        distributed = std::make_unique<DistributedSystem<Dim>>(s, 3.0 * radius + 0.5 * s.dx, d.method, comm);
+    }
     solver.initialise(restart && s.fluid.hasVector("acceleration") && s.fluid.hasScalar("densityRate"));
+    // What the function objects and the output read: the whole system, on the master.
+    FluidSystem<Dim> all;
+    auto whole = [&]() -> FluidSystem<Dim>& {
+        if (!distributed) return s;
+        all = distributed->gathered();
+        return all;
+    };
 
     FunctionObjectContext ctx;
     ctx.caseRoot = c.root();
@@ -205,7 +248,10 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     ctx.restart = restart;
     ctx.dimension = Dim;
     std::vector<std::unique_ptr<FunctionObject>> functions;
-    if (const Dictionary* fd = c.controlDict().findSubDict("functions")) functions = FunctionObject::New(*fd, ctx);
+    if (const Dictionary* fd = c.controlDict().findSubDict("functions")) {
+        if (comm.master()) functions = FunctionObject::New(*fd, ctx);
+        else c.controlDict().checkUnknownKeys({"application", "libs", "functions"});
+    }
 
     // Every keyword of the files the solver owns must have been read by now.
     c.controlDict().checkUnknownKeys({"application", "libs", "functions"});
@@ -221,7 +267,9 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     // Walls first: fluid.vtp is what makes a time directory a restart point (startFrom
     // latestTime looks for it), so a run killed between the two files never leaves a directory
     // that would restart without its walls.
-    auto writeState = [&](FluidSystem<Dim>& w) {
+    auto writeState = [&](FluidSystem<Dim>& local) {
+        FluidSystem<Dim>& w = distributed ? whole() : local;
+        if (!comm.master()) return;
         const std::string name = time.timeName(w.time);
         if (w.wall.size() > 0) {
             writeVtp(c.path(name + "/wall.vtp"), w.wall, w.time);
@@ -231,14 +279,19 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         fluidPvd.add(w.time, name + "/fluid.vtp");
     };
 
-    const std::size_t nParticles = s.fluid.size() + s.wall.size();
-    std::cout << application << ": " << Dim << "D, " << s.fluid.size() << " fluid + " << s.wall.size()
-              << " wall particles, dx " << s.dx << ", h " << solver.h() << " (" << solver.kernel().support()
+    const std::size_t nParticles = distributed ? std::size_t(comm.sum((long long)distributed->ownedFluid())
+                                                            + comm.sum((long long)distributed->ownedWall()))
+                                               : s.fluid.size() + s.wall.size();
+    const std::size_t nFluid = distributed ? std::size_t(comm.sum((long long)distributed->ownedFluid())) : s.fluid.size();
+    std::cout << application << ": " << Dim << "D, " << nFluid << " fluid + " << nParticles - nFluid
+              << " wall particles" << (distributed ? " on " + std::to_string(comm.size()) + " processes" : std::string())
+              << ", dx " << s.dx << ", h " << solver.h() << " (" << solver.kernel().support()
               << "h support)\n"
               << "  kernel " << c.dict("system/sphSchemes").subDict("kernel").get<std::string>("type")
               << ", correction " << solver.correction().type() << ", c0 " << solver.eos().c0() << " m/s"
               << (restart ? ", restart" : "") << " from time " << startDir << "\n";
-    for (auto& fo : functions) fo->execute(s);
+    if (distributed) whole();
+    for (auto& fo : functions) fo->execute(distributed ? all : s);
 
     RunSummary summary;
     const auto start = Clock::now();
@@ -260,7 +313,16 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         threads.apply();
         const auto stepStart = threads.enabled() ? Clock::now() : Clock::time_point{};
         const double cpuStart = threads.enabled() ? ThreadAdapter::processCpuSeconds() : 0.0;
-        StepReport rep = solver.stableStep();
+        StepReport rep;
+        if (distributed) {
+            if (summary.steps > 0) distributed->beforeStep(); // the first halo came with the set-up
+            Real v2 = 0.0, a2 = 0.0;
+            distributed->maxima(v2, a2);
+            rep = solver.stableStep(v2, a2);
+            solver.requestNeighbourRebuild(); // another set of particles than the last step's
+        } else {
+            rep = solver.stableStep();
+        }
         Real target = 0.0;
         bool landed = false;
         const Real dtStable = rep.dt;
@@ -279,7 +341,9 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         if (landed) s.time = target; // output times come from the write index, not the sum of steps
         ++summary.steps;
         summary.interactions += Real(solver.pairs());
-        if (auto bad = guard.violation()) {
+        std::optional<std::string> bad = guard.violation();
+        if (distributed && comm.max(Real(bad ? 1 : 0)) > 0 && !bad) bad = "on another process (see its log)";
+        if (bad) {
             const Real failed = s.time;
             s.fluid = std::move(lastGood);
             s.time = lastGoodTime;
@@ -290,7 +354,8 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
                << "/ and " << fluidPvd.path().filename().string();
             throw Error(ss.str());
         }
-        for (auto& fo : functions) fo->execute(s);
+        if (distributed) whole();
+        for (auto& fo : functions) fo->execute(distributed ? all : s);
         if (threads.enabled()) {
             const std::string changed = threads.record(std::chrono::duration<double>(Clock::now() - stepStart).count(),
                                                        ThreadAdapter::processCpuSeconds() - cpuStart);

@@ -42,6 +42,7 @@ public:
     const std::vector<std::string>& libs() const { return libs_; }
     const std::string& list() const { return list_; }
     int threads() const { return threads_; } // -threads N; 0 when not given (OpenMP's default)
+    bool parallel() const { return parallel_; } // -parallel: under mpirun, one subdomain a process
     bool help() const { return help_; }
     bool version() const { return version_; }
     bool has(const std::string& name) const { return values_.count(name) != 0; }
@@ -64,7 +65,7 @@ private:
     std::vector<std::string> libs_;
     std::string list_;
     int threads_ = 0;
-    bool help_ = false, version_ = false;
+    bool help_ = false, version_ = false, parallel_ = false;
     std::map<std::string, std::string> values_;
 };
 

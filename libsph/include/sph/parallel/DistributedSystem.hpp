@@ -47,9 +47,14 @@ public:
 
     // The particles owned here, counted in the system's current sets.
     std::size_t ownedFluid() const;
+    std::size_t ownedWall() const;
     // max |v|^2 and |a|^2 over every process's owned fluid (collective): for the solver's
     // stableStep(vmax2, amax2).
     void maxima(Real& vmax2, Real& amax2) const;
+
+    // Every process's owned particles on the master, ordered by id (collective; an empty
+    // system elsewhere): what the function objects and the output read.
+    FluidSystem<Dim> gathered() const;
 
     const Communicator& communicator() const { return comm_; }
 

@@ -1,0 +1,72 @@
+#!/bin/bash
+# damBreakFoam -parallel under mpirun (issue #16): the paper's dam break, coarse and short (dx 0.05,
+# to t = 0.3 s), run on one process, and on 2 processes restarted at t = 0.2 s (startFrom
+# latestTime) on 3. Every function-object file must match the one-process run to
+# 1e-9 (relative, row by row: the neighbour sums run in another order), the surge front to 0.1%,
+# and the parallel run's fluid.pvd must list one file a time with every particle.
+# Usage: parallelRun.sh SOURCE_DIR BUILD_DIR WORK_DIR MPIEXEC
+set -u
+source=$1 build=$2 work=$3 mpiexec=$4
+fail() { echo "parallelRun: $*"; exit 1; }
+. "$source/test/copyTutorial.sh"
+copyTutorial "$source" tutorials/damBreakFoam/damBreak2D "$work/case" || exit 1
+set=(-set system/particleDict:dx=0.05 -set system/controlDict:writeInterval=0.05)
+"$build/bin/generateParticles" "${set[@]}" > log.generateParticles 2>&1 || { cat log.generateParticles; exit 1; }
+export OMP_NUM_THREADS=1 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+run() { # folder, processes, end time, extra arguments
+    local dir=$1 np=$2 end=$3
+    shift 3
+    if [ "$np" = 1 ]; then
+        (cd "$dir" && "$build/bin/damBreakFoam" "${set[@]}" -set system/controlDict:endTime=$end "$@")
+    else
+        (cd "$dir" && "$mpiexec" -np "$np" --oversubscribe "$build/bin/damBreakFoam" -parallel "${set[@]}" \
+            -set system/controlDict:endTime=$end "$@")
+    fi > "$dir/log.np$np" 2>&1 || { tail -n 20 "$dir/log.np$np"; fail "the run on $np processes failed"; }
+}
+for d in one two; do rm -rf "$work/$d" && cp -r "$work/case" "$work/$d" || exit 1; done
+# Both stop at 0.2 s and restart (a function object that samples every n steps counts afresh).
+run "$work/one" 1 0.2
+run "$work/one" 1 0.3 -set system/controlDict:startFrom=latestTime
+run "$work/two" 2 0.2
+grep -q "on 2 processes" "$work/two/log.np2" || fail "the log does not say 'on 2 processes'"
+run "$work/two" 3 0.3 -set system/controlDict:startFrom=latestTime
+grep -q "restart from time 0.2" "$work/two/log.np3" || { head -n 12 "$work/two/log.np3"; fail "no restart from 0.2"; }
+python3 - "$work/one" "$work/two" <<'PY' || exit 1
+import glob, os, sys
+one, two = sys.argv[1:]
+files = sorted(glob.glob(os.path.join(one, "postProcessing", "*", "0", "*.dat")))
+assert len(files) >= 4, "expected the tutorial's function-object files, found %s" % files
+for f in files:
+    g = f.replace(one, two, 1)
+    rows = lambda p: [l.split() for l in open(p) if l.strip() and not l.startswith("#")]
+    a, b = rows(f), rows(g)
+    assert len(a) == len(b), "%s: %d rows on one process, %d in parallel" % (os.path.basename(f), len(a), len(b))
+    worst = 0.0
+    for x, y in zip(a, b):
+        for u, v in zip(map(float, x), map(float, y)):
+            if u == u or v == v:
+                worst = max(worst, abs(u - v) / max(abs(u), abs(v), 1e-30) if abs(u - v) > 1e-12 else 0.0)
+    assert worst < 1e-9, "%s differs by %.3g (relative)" % (os.path.basename(f), worst)
+    print("parallelRun: %s matches (%d rows, largest relative difference %.2g)" % (os.path.basename(f), len(a), worst))
+front = lambda p: [float(l.split()[1]) for l in open(p) if l.strip() and not l.startswith("#")][-1]
+z1 = front(os.path.join(one, "postProcessing", "surgeFront", "0", "surgeFront.dat"))
+z2 = front(os.path.join(two, "postProcessing", "surgeFront", "0", "surgeFront.dat"))
+assert abs(z1 - z2) <= 1e-3 * abs(z1), "front at the end: %g on one process, %g in parallel" % (z1, z2)
+PY
+python3 - "$work/two" "$work/one" <<'PY' || exit 1
+# The series the parallel run wrote: one .vtp a time (the master writes the whole fluid, with the
+# writer the serial runs use, whose files VTK's reader opens in testParticleIO.cpp), each with
+# every particle.
+import os, re, sys
+import xml.etree.ElementTree as ET
+two, one = sys.argv[1:]
+sets = ET.parse(os.path.join(two, "fluid.pvd")).getroot().findall(".//DataSet")
+times = [float(d.get("timestep")) for d in sets]
+assert len(times) == 7 and abs(times[-1] - 0.3) < 1e-9, "times in the parallel fluid.pvd: %s" % times
+points = lambda path: int(re.search(rb'NumberOfPoints="(\d+)"', open(path, "rb").read(4096)).group(1))
+n = points(os.path.join(one, "0.3", "fluid.vtp"))
+for d in sets:
+    got = points(os.path.join(two, d.get("file")))
+    assert got == n, "%s: %d particles in the parallel output, %d in the serial" % (d.get("file"), got, n)
+print("parallelRun: fluid.pvd lists %d times of %d particles each, one file a time" % (len(times), n))
+PY
