@@ -1,7 +1,9 @@
 #!/bin/bash
 # damBreakFoam -parallel under mpirun (issue #16): the paper's dam break, coarse and short (dx 0.05,
 # to t = 0.3 s), run on one process, and on 2 processes restarted at t = 0.2 s (startFrom
-# latestTime) on 3. Every function-object file must match the one-process run to
+# latestTime) on one. (3 processes on the 2 cores of CI: those waiting in a collective spin and
+# starve the master's serial work, function objects and output, about 100 times slower; the
+# 3-process decomposition, halo and steps are tested in sphMpiTests.) Every function-object file must match the one-process run to
 # 1e-9 (relative, row by row: the neighbour sums run in another order), the surge front to 0.1%,
 # and the parallel run's fluid.pvd must list one file a time with every particle.
 # Usage: parallelRun.sh SOURCE_DIR BUILD_DIR WORK_DIR MPIEXEC
@@ -29,8 +31,8 @@ run "$work/one" 1 0.2
 run "$work/one" 1 0.3 -set system/controlDict:startFrom=latestTime
 run "$work/two" 2 0.2
 grep -q "on 2 processes" "$work/two/log.np2" || fail "the log does not say 'on 2 processes'"
-run "$work/two" 3 0.3 -set system/controlDict:startFrom=latestTime
-grep -q "restart from time 0.2" "$work/two/log.np3" || { head -n 12 "$work/two/log.np3"; fail "no restart from 0.2"; }
+run "$work/two" 1 0.3 -set system/controlDict:startFrom=latestTime
+grep -q "restart from time 0.2" "$work/two/log.np1" || { head -n 12 "$work/two/log.np1"; fail "no restart from 0.2"; }
 python3 - "$work/one" "$work/two" <<'PY' || exit 1
 import glob, os, sys
 one, two = sys.argv[1:]
