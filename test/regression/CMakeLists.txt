@@ -96,6 +96,12 @@ add_test(NAME regression.damBreakFoam.skinOutOfRange
          COMMAND bash -c ". '${PROJECT_SOURCE_DIR}/test/copyTutorial.sh' && copyTutorial '${PROJECT_SOURCE_DIR}' tutorials/damBreakFoam/damBreak2D '${CMAKE_CURRENT_BINARY_DIR}/skinOutOfRange' && '$<TARGET_FILE:generateParticles>' -set system/particleDict:dx=0.05 > /dev/null && '${expect}' 'skin must be in \\[0, 2\\] \\(units of h\\) in command line -set system/sphSolution:neighbourSearch/skin' '$<TARGET_FILE:damBreakFoam>' -set system/particleDict:dx=0.05 -set system/sphSolution:neighbourSearch/skin=5")
 set_tests_properties(regression.sphStability.unknownCorrection regression.damBreakFoam.skinOutOfRange
     PROPERTIES LABELS regression)
+# Built without MPI, -parallel is an error that says how to get it (with MPI: test/mpi).
+if(NOT SPH_HAVE_MPI)
+    add_test(NAME regression.damBreakFoam.parallelWithoutMpi
+             COMMAND bash -c ". '${PROJECT_SOURCE_DIR}/test/copyTutorial.sh' && copyTutorial '${PROJECT_SOURCE_DIR}' tutorials/damBreakFoam/damBreak2D '${CMAKE_CURRENT_BINARY_DIR}/parallelWithoutMpi' && '$<TARGET_FILE:generateParticles>' -set system/particleDict:dx=0.05 > /dev/null && '${expect}' '-parallel: this libsph was built without MPI. Install it \\(etc/installDependencies mpi' '$<TARGET_FILE:damBreakFoam>' -parallel -set system/particleDict:dx=0.05")
+    set_tests_properties(regression.damBreakFoam.parallelWithoutMpi PROPERTIES LABELS regression)
+endif()
 
 # -threads N on every application (bad values, the log header) and the OpenMP wait policy that
 # the applications set by re-executing themselves once; and -threads 1 and -threads 2 writing
