@@ -53,11 +53,7 @@ DistributedSystem<Dim>::DistributedSystem(FluidSystem<Dim>& system, Real width, 
         throw Error("DistributedSystem: the halo width must be positive and finite (three kernel radii "
                     "plus the step's drift), not " + std::to_string(width));
     }
-    for (ParticleSet<Dim>* set : {&s_.fluid, &s_.wall}) {
-        std::vector<int>& owner = set->integer("owner");
-        std::fill(owner.begin(), owner.end(), comm_.rank());
-    }
-    decomposeFluid();
+    redistribute();
     addHalo();
 }
 
@@ -65,7 +61,7 @@ template <int Dim>
 void DistributedSystem<Dim>::beforeStep()
 {
     dropHalo();
-    decomposeFluid();
+    redistribute();
     addHalo();
 }
 
@@ -108,7 +104,7 @@ void DistributedSystem<Dim>::maxima(Real& vmax2, Real& amax2) const
 }
 
 template <int Dim>
-void DistributedSystem<Dim>::decomposeFluid()
+void DistributedSystem<Dim>::redistribute()
 {
     // The fluid and the walls together, so that a subdomain's walls are those next to its fluid
     // (its box stays small); wall ids are shifted past the fluid's to keep the ids unique.

@@ -23,6 +23,7 @@
 #include <memory>
 #include <optional>
 #include <sstream>
+#include <vector>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -233,13 +234,13 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         distributed = std::make_unique<DistributedSystem<Dim>>(s, 3.0 * radius + 0.5 * s.dx, d.method, comm);
     }
     solver.initialise(restart && s.fluid.hasVector("acceleration") && s.fluid.hasScalar("densityRate"));
-    // What the function objects and the output read: the whole system, on the master.
+    // What the function objects and the output read: the whole system, on the master (in a
+    // parallel run, gathered there after every step: gather(), collective).
     FluidSystem<Dim> all;
-    auto whole = [&]() -> FluidSystem<Dim>& {
-        if (!distributed) return s;
-        all = distributed->gathered();
-        return all;
+    auto gather = [&] {
+        if (distributed) all = distributed->gathered();
     };
+    auto whole = [&]() -> FluidSystem<Dim>& { return distributed ? all : s; };
 
     FunctionObjectContext ctx;
     ctx.caseRoot = c.root();
@@ -267,8 +268,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     // Walls first: fluid.vtp is what makes a time directory a restart point (startFrom
     // latestTime looks for it), so a run killed between the two files never leaves a directory
     // that would restart without its walls.
-    auto writeState = [&](FluidSystem<Dim>& local) {
-        FluidSystem<Dim>& w = distributed ? whole() : local;
+    auto writeState = [&](FluidSystem<Dim>& w) {
         if (!comm.master()) return;
         const std::string name = time.timeName(w.time);
         if (w.wall.size() > 0) {
@@ -279,10 +279,12 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         fluidPvd.add(w.time, name + "/fluid.vtp");
     };
 
-    const std::size_t nParticles = distributed ? std::size_t(comm.sum((long long)distributed->ownedFluid())
-                                                            + comm.sum((long long)distributed->ownedWall()))
-                                               : s.fluid.size() + s.wall.size();
-    const std::size_t nFluid = distributed ? std::size_t(comm.sum((long long)distributed->ownedFluid())) : s.fluid.size();
+    std::vector<long long> counts{(long long)s.fluid.size(), (long long)s.wall.size()};
+    if (distributed) {
+        counts = {(long long)distributed->ownedFluid(), (long long)distributed->ownedWall()};
+        comm.sum(counts);
+    }
+    const std::size_t nFluid = std::size_t(counts[0]), nParticles = std::size_t(counts[0] + counts[1]);
     std::cout << application << ": " << Dim << "D, " << nFluid << " fluid + " << nParticles - nFluid
               << " wall particles" << (distributed ? " on " + std::to_string(comm.size()) + " processes" : std::string())
               << ", dx " << s.dx << ", h " << solver.h() << " (" << solver.kernel().support()
@@ -290,8 +292,8 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
               << "  kernel " << c.dict("system/sphSchemes").subDict("kernel").get<std::string>("type")
               << ", correction " << solver.correction().type() << ", c0 " << solver.eos().c0() << " m/s"
               << (restart ? ", restart" : "") << " from time " << startDir << "\n";
-    if (distributed) whole();
-    for (auto& fo : functions) fo->execute(distributed ? all : s);
+    gather();
+    for (auto& fo : functions) fo->execute(whole());
 
     RunSummary summary;
     const auto start = Clock::now();
@@ -328,7 +330,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         const Real dtStable = rep.dt;
         rep.dt = time.clip(s.time, rep.dt, target, landed);
         if (dtStable < solver.settings().minDeltaT) {
-            writeState(s);
+            writeState(whole());
             std::ostringstream ss;
             ss << "Stability guard at time " << s.time << ": time step " << dtStable << " (" << rep.limit
                << " limit) below minDeltaT " << solver.settings().minDeltaT
@@ -347,22 +349,23 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
             const Real failed = s.time;
             s.fluid = std::move(lastGood);
             s.time = lastGoodTime;
-            writeState(s);
+            gather();
+            writeState(whole());
             std::ostringstream ss;
             ss << "Stability guard in the step from time " << lastGoodTime << " to " << failed << ": " << *bad
                << ". The last good state (time " << lastGoodTime << ") is in " << time.timeName(lastGoodTime)
                << "/ and " << fluidPvd.path().filename().string();
             throw Error(ss.str());
         }
-        if (distributed) whole();
-        for (auto& fo : functions) fo->execute(distributed ? all : s);
+        gather();
+        for (auto& fo : functions) fo->execute(whole());
         if (threads.enabled()) {
             const std::string changed = threads.record(std::chrono::duration<double>(Clock::now() - stepStart).count(),
                                                        ThreadAdapter::processCpuSeconds() - cpuStart);
             if (!changed.empty()) std::printf("%s\n", changed.c_str());
         }
         if (landed) {
-            writeState(s); // an output time, or the end time
+            writeState(whole()); // an output time, or the end time (gathered above)
             for (auto& fo : functions) fo->flush(); // a restart from here finds every row before it
             solver.requestNeighbourRebuild(); // a restart from here searches afresh too
         }

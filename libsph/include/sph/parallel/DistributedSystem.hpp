@@ -39,8 +39,8 @@ public:
     DistributedSystem(FluidSystem<Dim>& system, Real width, DecompositionSettings::Method method,
                       const Communicator& comm = Communicator::world());
 
-    // Before a step (collective): drops the halo, re-decomposes the fluid, migrates it and
-    // copies in the fresh halo of both sets.
+    // Before a step (collective): drops the halo, re-decomposes the fluid and walls, migrates
+    // them and copies in the fresh halo of both sets.
     void beforeStep();
     // Drops the halo (after the last step, before output or comparison).
     void dropHalo();
@@ -59,7 +59,9 @@ public:
     const Communicator& communicator() const { return comm_; }
 
 private:
-    void decomposeFluid();
+    // Decomposes the owned fluid and walls together and migrates them; every particle here is
+    // then owned here (field `owner`).
+    void redistribute();
     void addHalo();
 
     FluidSystem<Dim>& s_;
