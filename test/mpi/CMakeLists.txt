@@ -12,13 +12,14 @@ foreach(np 2 3)
     add_test(NAME mpi.np${np}
              COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} --oversubscribe ${MPIEXEC_PREFLAGS}
                      $<TARGET_FILE:sphMpiTests> ${MPIEXEC_POSTFLAGS})
-    set_tests_properties(mpi.np${np} PROPERTIES LABELS mpi TIMEOUT 120
+    set_tests_properties(mpi.np${np} PROPERTIES LABELS mpi TIMEOUT 120 RUN_SERIAL TRUE
                          ENVIRONMENT "OMP_NUM_THREADS=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endforeach()
 
-# damBreakFoam -parallel on 1, 2 and (restarted) 3 processes: the function-object files match,
-# VTK reads the .pvd as one data set.
+# damBreakFoam -parallel on 1, 2 and 3 processes, restarted on another count: the function-object
+# files match the one-process run; an error on one process ends them all. Every MPI test runs
+# alone (RUN_SERIAL): their waiting processes spin, and two jobs at once oversubscribe the cores.
 add_test(NAME mpi.damBreakFoamParallel
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/parallelRun.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/parallelRun ${MPIEXEC_EXECUTABLE})
-set_tests_properties(mpi.damBreakFoamParallel PROPERTIES LABELS mpi TIMEOUT 300)
+set_tests_properties(mpi.damBreakFoamParallel PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL TRUE)

@@ -1,11 +1,11 @@
 #!/bin/bash
 # damBreakFoam -parallel under mpirun (issue #16): the paper's dam break, coarse and short (dx 0.05,
-# to t = 0.3 s), run on one process, and on 2 processes restarted at t = 0.2 s (startFrom
-# latestTime) on one. (3 processes on the 2 cores of CI: those waiting in a collective spin and
-# starve the master's serial work, function objects and output, about 100 times slower; the
-# 3-process decomposition, halo and steps are tested in sphMpiTests.) Every function-object file must match the one-process run to
-# 1e-9 (relative, row by row: the neighbour sums run in another order), the surge front to 0.1%,
-# and the parallel run's fluid.pvd must list one file a time with every particle.
+# to t = 0.3 s), run on one process; on 2 processes restarted at t = 0.2 s (startFrom latestTime)
+# on one; on 3 processes (oversubscribed on CI's 2 cores) restarted on 2. Every function-object
+# file must match the one-process run to 1e-9 (relative, row by row: the neighbour sums run in
+# another order), the surge front to 0.1%, and the parallel runs' fluid.pvd must list one file a
+# time with every particle. Last, an error on one process alone (the master cannot write its
+# output) must end every process with the error, not leave the others waiting.
 # Usage: parallelRun.sh SOURCE_DIR BUILD_DIR WORK_DIR MPIEXEC
 set -u
 source=$1 build=$2 work=$3 mpiexec=$4
@@ -25,15 +25,19 @@ run() { # folder, processes, end time, extra arguments
             -set system/controlDict:endTime=$end "$@")
     fi > "$dir/log.np$np" 2>&1 || { tail -n 20 "$dir/log.np$np"; fail "the run on $np processes failed"; }
 }
-for d in one two; do rm -rf "$work/$d" && cp -r "$work/case" "$work/$d" || exit 1; done
-# Both stop at 0.2 s and restart (a function object that samples every n steps counts afresh).
+for d in one two three; do rm -rf "$work/$d" && cp -r "$work/case" "$work/$d" || exit 1; done
+# Each stops at 0.2 s and restarts (a function object that samples every n steps counts afresh).
 run "$work/one" 1 0.2
 run "$work/one" 1 0.3 -set system/controlDict:startFrom=latestTime
 run "$work/two" 2 0.2
 grep -q "on 2 processes" "$work/two/log.np2" || fail "the log does not say 'on 2 processes'"
 run "$work/two" 1 0.3 -set system/controlDict:startFrom=latestTime
 grep -q "restart from time 0.2" "$work/two/log.np1" || { head -n 12 "$work/two/log.np1"; fail "no restart from 0.2"; }
-python3 - "$work/one" "$work/two" <<'PY' || exit 1
+run "$work/three" 3 0.2
+run "$work/three" 2 0.3 -set system/controlDict:startFrom=latestTime
+grep -q "restart from time 0.2" "$work/three/log.np2" || { head -n 12 "$work/three/log.np2"; fail "no restart from 0.2 on 2"; }
+for parallel in two three; do
+python3 - "$work/one" "$work/$parallel" <<'PY' || exit 1
 import glob, os, sys
 one, two = sys.argv[1:]
 files = sorted(glob.glob(os.path.join(one, "postProcessing", "*", "0", "*.dat")))
@@ -55,7 +59,7 @@ z1 = front(os.path.join(one, "postProcessing", "surgeFront", "0", "surgeFront.da
 z2 = front(os.path.join(two, "postProcessing", "surgeFront", "0", "surgeFront.dat"))
 assert abs(z1 - z2) <= 1e-3 * abs(z1), "front at the end: %g on one process, %g in parallel" % (z1, z2)
 PY
-python3 - "$work/two" "$work/one" <<'PY' || exit 1
+python3 - "$work/$parallel" "$work/one" <<'PY' || exit 1
 # The series the parallel run wrote: one .vtp a time (the master writes the whole fluid, with the
 # writer the serial runs use, whose files VTK's reader opens in testParticleIO.cpp), each with
 # every particle.
@@ -72,3 +76,16 @@ for d in sets:
     assert got == n, "%s: %d particles in the parallel output, %d in the serial" % (d.get("file"), got, n)
 print("parallelRun: fluid.pvd lists %d times of %d particles each, one file a time" % (len(times), n))
 PY
+done
+
+# The master alone writes the output: with a file where its first time directory goes, it fails
+# and the others must not wait for it forever (timeout: a hang fails the test, not CTest's limit).
+rm -rf "$work/broken" && cp -r "$work/case" "$work/broken" && echo "not a folder" > "$work/broken/0.05" || exit 1
+(cd "$work/broken" && timeout 60 "$mpiexec" -np 2 --oversubscribe "$build/bin/damBreakFoam" -parallel "${set[@]}" \
+    -set system/controlDict:endTime=0.2) > "$work/broken/log" 2>&1
+rc=$?
+[ $rc = 124 ] && fail "an error on the master left the other process waiting (killed after 60 s)"
+[ $rc = 0 ] && fail "the run with an unwritable time directory succeeded"
+grep -q "\[process 0\] --> damBreakFoam FATAL ERROR" "$work/broken/log" && grep -q "0.05/wall.vtp" "$work/broken/log" \
+    || { tail -n 20 "$work/broken/log"; fail "no error naming process 0 and the file it could not write"; }
+echo "parallelRun: an error on the master ends the run (exit code $rc) with its message"

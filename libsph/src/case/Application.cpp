@@ -128,6 +128,19 @@ int runApplication(Arguments& args, int argc, const char* const* argv,
                    const std::function<int(Case&, const Arguments&)>& body)
 {
     const std::string policy = applyWaitPolicy(argc, argv);
+    // -parallel: MPI for the rest of the run (an error naming how to build with MPI if libsph
+    // has none); the master alone writes the log. The session outlives the try block: an error
+    // on some processes only must end the run with MPI_Abort (their MPI_Finalize would wait for
+    // the others forever), after saying which process failed and why, as OpenFOAM's [rank] does.
+    std::unique_ptr<MpiSession> mpi;
+    auto fatal = [&](const std::string& what, int rc) {
+        std::cout.flush();
+        const Communicator& world = Communicator::world();
+        const std::string who = world.size() > 1 ? "[process " + std::to_string(world.rank()) + "] " : "";
+        std::cerr << "\n" << who << "--> " << args.application() << " FATAL ERROR" << what << "\n" << std::endl;
+        if (world.size() > 1) MpiSession::abort(rc);
+        return rc;
+    };
     try {
         args.parse(argc, argv);
         const std::string threads = applyThreads(args);
@@ -139,9 +152,6 @@ int runApplication(Arguments& args, int argc, const char* const* argv,
             std::cout << args.application() << " (libsph " << buildInfo::version << ")\n";
             return 0;
         }
-        // -parallel: MPI for the rest of the run (an error naming how to build with MPI if libsph
-        // has none); the master alone writes the log.
-        std::unique_ptr<MpiSession> mpi;
         if (args.parallel()) {
             int ac = argc;
             char** av = const_cast<char**>(argv);
@@ -169,13 +179,9 @@ int runApplication(Arguments& args, int argc, const char* const* argv,
         }
         return rc;
     } catch (const Error& e) {
-        std::cout.flush();
-        std::cerr << "\n--> " << args.application() << " FATAL ERROR:\n" << e.what() << "\n" << std::endl;
-        return 1;
+        return fatal(std::string(":\n") + e.what(), 1);
     } catch (const std::exception& e) {
-        std::cout.flush();
-        std::cerr << "\n--> " << args.application() << " FATAL ERROR (unexpected): " << e.what() << "\n" << std::endl;
-        return 2;
+        return fatal(std::string(" (unexpected): ") + e.what(), 2);
     }
 }
 

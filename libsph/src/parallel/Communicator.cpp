@@ -5,6 +5,7 @@
 #include "sph/core/Error.hpp"
 
 #include <climits>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <type_traits>
@@ -187,6 +188,14 @@ MpiSession::MpiSession(int& argc, char**& argv)
     throw Error("-parallel: this libsph was built without MPI. Install it (etc/installDependencies mpi: "
                 "libopenmpi-dev openmpi-bin) and configure again (cmake -DSPH_WITH_MPI=ON)");
 #endif
+}
+
+void MpiSession::abort(int code)
+{
+#if defined(SPH_HAVE_MPI)
+    if (worldCommunicator) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+    std::exit(code);
 }
 
 MpiSession::~MpiSession()

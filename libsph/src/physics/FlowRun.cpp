@@ -260,11 +260,15 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     c.dict("constant/physicalProperties").checkUnknownKeys({});
     if (c.has("system/sphSolution")) c.dict("system/sphSolution").checkUnknownKeys({});
 
+    // The series are the master's alone: every process rewriting the same .pvd raced on its
+    // temporary file.
     PvdSeries fluidPvd(c.root(), "fluid"), wallPvd(c.root(), "wall");
-    fluidPvd.load();
-    wallPvd.load();
-    fluidPvd.truncateAfter(s.time);
-    wallPvd.truncateAfter(s.time);
+    if (comm.master()) {
+        fluidPvd.load();
+        wallPvd.load();
+        fluidPvd.truncateAfter(s.time);
+        wallPvd.truncateAfter(s.time);
+    }
     // Walls first: fluid.vtp is what makes a time directory a restart point (startFrom
     // latestTime looks for it), so a run killed between the two files never leaves a directory
     // that would restart without its walls.

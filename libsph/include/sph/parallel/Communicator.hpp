@@ -87,6 +87,9 @@ public:
     // sph::Error, saying how to build with MPI, if it was not; or if a session exists already.
     MpiSession(int& argc, char**& argv);
     ~MpiSession();
+    // Ends every process of the run with `code` (MPI_Abort): for an error on some processes
+    // only, whose MPI_Finalize would wait for the others forever.
+    [[noreturn]] static void abort(int code);
     MpiSession(const MpiSession&) = delete;
     MpiSession& operator=(const MpiSession&) = delete;
 };
