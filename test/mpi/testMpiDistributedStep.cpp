@@ -6,7 +6,9 @@
 // and the processes must really share the work (each owns some fluid, the halo is not empty).
 // Two schemes: fpm in the pressure force and the divergence (reverse form: a neighbour's own
 // operator enters the pair) with the Riemann diffusion, and plain SPH with delta-SPH (a
-// neighbour's density gradient enters the diffusion).
+// neighbour's density gradient enters the diffusion); each with a new halo before every step
+// (halo skin 0) and fpm also with a halo kept between rebuilds (skin 0.2 h: only the halo's fields
+// refreshed from their owners in between, the solver's particle order kept).
 #include "sph/case/Case.hpp"
 #include "sph/parallel/Communicator.hpp"
 #include "sph/parallel/DistributedSystem.hpp"
@@ -80,7 +82,7 @@ std::map<Index, State> oneProcess(Case& c)
     return out;
 }
 
-void expectSameAsOneProcess(const std::string& name, const std::string& schemes)
+void expectSameAsOneProcess(const std::string& name, const std::string& schemes, Real haloSkin = 0.0)
 {
     const Communicator& comm = Communicator::world();
     const fs::path dir = writeCase(name, schemes, comm);
@@ -99,19 +101,29 @@ void expectSameAsOneProcess(const std::string& name, const std::string& schemes)
     // acceleration read the walls' pressures (and, reverse form, its neighbours' operators),
     // which read their own neighbours. (Two radii left differences of 6e-9 of max |v|.)
     const Real radius = 2.0 * 1.3 * dx;
-    DistributedSystem<2> distributed(s, 3.0 * radius + 0.5 * dx, DecompositionSettings::Method::Rcb, comm);
+    const Real h = 1.3 * dx;
+    DistributedSystem<2> distributed(s, 3.0 * radius + 0.5 * dx, DecompositionSettings::Method::Rcb, comm,
+                                     haloSkin * h, radius);
     WcsphSolver<2> solver(c, s);
+    solver.setKeepOrder(true);
     solver.initialise(false);
     long long haloSeen = 0;
     for (int k = 0; k < steps; ++k) {
-        if (k > 0) distributed.beforeStep();
+        // A new halo holds other particles: the solver searches afresh.
+        if (k > 0 && distributed.beforeStep()) solver.requestNeighbourRebuild();
         haloSeen += (long long)(s.fluid.size() - distributed.ownedFluid());
         Real v2 = 0.0, a2 = 0.0;
         distributed.maxima(v2, a2);
-        solver.requestNeighbourRebuild(); // the particles are not those of the last step
         solver.step(solver.stableStep(v2, a2).dt);
     }
     distributed.dropHalo();
+    if (haloSkin > 0) {
+        // The kept halo must have served most steps, and been rebuilt as the column moved.
+        EXPECT_LT(distributed.rebuilds(), std::size_t(steps / 4)) << "halo rebuilds with skin " << haloSkin << " h";
+        EXPECT_GT(distributed.rebuilds(), 1u) << "the column moved half the skin: the halo must have been rebuilt";
+    } else {
+        EXPECT_EQ(distributed.rebuilds(), std::size_t(steps));
+    }
 
     Real vmax = 0.0;
     for (const auto& kv : reference) vmax = std::max(vmax, kv.second.v.norm());
@@ -143,6 +155,15 @@ TEST(MpiDistributedStep, FpmReverseWithTheRiemannDiffusionMatchesOneProcess)
     expectSameAsOneProcess("Fpm", "correction { type fpm; }\ncorrectedTerms (pressureGradient divergence);\n"
                                   "correctedForm reverse;\ndensityDiffusion { type riemann; }\n"
                                   "artificialViscosity { alpha 0.02; }\n");
+}
+
+TEST(MpiDistributedStep, FpmReverseWithAKeptHaloMatchesOneProcess)
+{
+    expectSameAsOneProcess("FpmKept",
+                           "correction { type fpm; }\ncorrectedTerms (pressureGradient divergence);\n"
+                           "correctedForm reverse;\ndensityDiffusion { type riemann; }\n"
+                           "artificialViscosity { alpha 0.02; }\n",
+                           0.2);
 }
 
 TEST(MpiDistributedStep, PlainWithDeltaSphMatchesOneProcess)

@@ -149,6 +149,38 @@ TEST(Decomposition, SfcSubdomainsAreConsecutivePiecesOfTheCurve)
     }
 }
 
+// Weights: with the particles of the left half weighing 3 and the right half's 1, the cut of rcb
+// into 2 moves left, to a third of the row, where the weights balance; with sfc too, the two
+// subdomains weigh the same to one particle's weight.
+TEST(Decomposition, WeightsMoveTheCutToEqualWeights)
+{
+    const std::size_t n = 400;
+    std::vector<Vec<2>> x;
+    std::vector<long long> w;
+    for (std::size_t i = 0; i < n; ++i) {
+        x.push_back(Vec<2>(Real(i), 0.5 * Real(i % 2)));
+        w.push_back(i < n / 2 ? 3 : 1);
+    }
+    for (Method m : {Method::Rcb, Method::Sfc}) {
+        const std::vector<int> part = decompose<2>(x, idsOf(n), w, 2, m, Communicator::self());
+        long long weight[2] = {0, 0};
+        std::size_t count[2] = {0, 0};
+        for (std::size_t i = 0; i < n; ++i) {
+            weight[part[i]] += w[i];
+            ++count[part[i]];
+        }
+        EXPECT_LE(std::abs(weight[0] - weight[1]), 3) << "weights " << weight[0] << " and " << weight[1];
+        if (m != Method::Rcb) continue;
+        EXPECT_NEAR(double(count[0]), double(n) / 3.0, 2.0) << "the lighter side gets more particles";
+        for (std::size_t i = 0; i + 1 < n; ++i) EXPECT_LE(part[i], part[i + 1]) << "a cut across the row";
+    }
+    // Unit weights are the count decomposition.
+    EXPECT_EQ(decompose<2>(x, idsOf(n), std::vector<long long>(n, 1), 3, Method::Rcb, Communicator::self()),
+              decompose<2>(x, idsOf(n), 3, Method::Rcb, Communicator::self()));
+    EXPECT_THROW(decompose<2>(x, idsOf(n), std::vector<long long>(n, 0), 2, Method::Rcb, Communicator::self()), Error);
+    EXPECT_THROW(decompose<2>(x, idsOf(n), std::vector<long long>(3, 1), 2, Method::Rcb, Communicator::self()), Error);
+}
+
 TEST(Decomposition, BadInput)
 {
     const std::vector<Vec<2>> x{Vec<2>(0, 0), Vec<2>(1, std::nan(""))};
@@ -192,6 +224,15 @@ TEST(Decomposition, DecomposeParDict)
         EXPECT_NE(method.find(part), std::string::npos) << "'" << part << "' not in: " << method;
     }
     EXPECT_NE(errorOf("numberOfSubdomains 2;\nmethods rcb;\n", 2).find("methods"), std::string::npos);
+    EXPECT_EQ(errorOf("numberOfSubdomains 2;\nhaloSkin 0.5;\n", 2), "");
+    {
+        Case c(dir);
+        EXPECT_EQ(readDecomposition(c, 2).haloSkin, 0.5);
+    }
+    const std::string skin = errorOf("numberOfSubdomains 2;\nhaloSkin -1;\n", 2);
+    for (const char* part : {"line 2", "haloSkin", "at least 0"}) {
+        EXPECT_NE(skin.find(part), std::string::npos) << "'" << part << "' not in: " << skin;
+    }
     fs::remove_all(dir);
 }
 

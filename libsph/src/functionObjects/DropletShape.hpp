@@ -30,6 +30,8 @@ namespace sph {
 
 class DropletShape : public FunctionObjectOf<DropletShape> {
 public:
+    // The surface tension model's fields too (dropletSolver is serial today).
+    FieldsRead fieldsRead() const override { return {false, {"curvature", "freeSurface"}}; }
     DropletShape(const std::string& name, const Dictionary& dict, const FunctionObjectContext& context);
 
     template <int Dim>

@@ -3,6 +3,13 @@
 
 namespace sph {
 
+const std::vector<std::string>& FunctionObject::stateFields()
+{
+    static const std::vector<std::string> fields{"position", "id", "velocity", "mass", "density",
+                                                 "pressure", "volume", "h"};
+    return fields;
+}
+
 FunctionObject::Registry& FunctionObject::registry()
 {
     static Registry r{"functionObjects", "function object"};

@@ -36,6 +36,11 @@ DecompositionSettings readDecomposition(Case& c, int processes)
     }
     const std::string method = d.getChoice("method", {"rcb", "sfc"}, "rcb");
     s.method = method == "sfc" ? DecompositionSettings::Method::Sfc : DecompositionSettings::Method::Rcb;
+    s.haloSkin = d.getOrDefault<Real>("haloSkin", s.haloSkin);
+    if (!(s.haloSkin >= 0) || !std::isfinite(s.haloSkin)) {
+        d.error("haloSkin", "haloSkin " + std::to_string(s.haloSkin) + " is not a length",
+                "a number of smoothing lengths h, at least 0 (0: a new halo before every step; default 1)");
+    }
     d.checkUnknownKeys({});
     return s;
 }
@@ -57,17 +62,19 @@ Key orderedKey(Real x)
 struct Member {
     Key key;
     std::uint64_t id;
+    long long weight;
 };
 
-// How many members have (key, id) <= (k, i) over every process.
+// The weight of the members with (key, id) <= (k, i) over every process.
 long long countUpTo(const std::vector<Member>& m, Key k, std::uint64_t i, bool withId, const Communicator& comm)
 {
     long long n = 0;
-    for (const Member& x : m) n += withId ? (x.key < k || (x.key == k && x.id <= i)) : x.key <= k;
+    for (const Member& x : m) n += (withId ? (x.key < k || (x.key == k && x.id <= i)) : x.key <= k) ? x.weight : 0;
     return comm.sum(n);
 }
 
-// The (key, id) of rank r (0-based) among the members over every process, 0 <= r < total.
+// The (key, id) of the member at which the weight, summed in (key, id) order over every process,
+// first exceeds r (0 <= r < the total weight): with unit weights, the member of rank r.
 std::pair<Key, std::uint64_t> kthSmallest(const std::vector<Member>& m, long long r, const Communicator& comm)
 {
     Key lo = 0, hi = std::numeric_limits<Key>::max();
@@ -111,9 +118,9 @@ bool below(const Member& x, const std::pair<Key, std::uint64_t>& cut)
 template <int Dim>
 class Bisection {
 public:
-    Bisection(const std::vector<Vec<Dim>>& x, const std::vector<Index>& ids, std::vector<int>& part,
-              const Communicator& comm)
-        : x_(x), ids_(ids), part_(part), comm_(comm)
+    Bisection(const std::vector<Vec<Dim>>& x, const std::vector<Index>& ids, const std::vector<long long>& weights,
+              std::vector<int>& part, const Communicator& comm)
+        : x_(x), ids_(ids), weights_(weights), part_(part), comm_(comm)
     {
     }
 
@@ -124,7 +131,9 @@ public:
             for (std::size_t i : members) part_[i] = first;
             return;
         }
-        const long long n = comm_.sum((long long)members.size());
+        long long w = 0;
+        for (std::size_t i : members) w += weights_[i];
+        const long long n = comm_.sum(w);
         const int left = count / 2;
         const long long nLeft = n * left / count;
         // The longest side of the group's bounding box over every process.
@@ -136,7 +145,7 @@ public:
         }
         std::vector<Member> keys(members.size());
         for (std::size_t k = 0; k < members.size(); ++k) {
-            keys[k] = {orderedKey(x_[members[k]][axis]), std::uint64_t(ids_[members[k]])};
+            keys[k] = {orderedKey(x_[members[k]][axis]), std::uint64_t(ids_[members[k]]), weights_[members[k]]};
         }
         std::vector<std::size_t> a, b;
         if (nLeft > 0) {
@@ -152,6 +161,7 @@ public:
 private:
     const std::vector<Vec<Dim>>& x_;
     const std::vector<Index>& ids_;
+    const std::vector<long long>& weights_;
     std::vector<int>& part_;
     const Communicator& comm_;
 };
@@ -182,27 +192,42 @@ template <int Dim>
 std::vector<int> decompose(const std::vector<Vec<Dim>>& positions, const std::vector<Index>& ids, int subdomains,
                            DecompositionSettings::Method method, const Communicator& comm)
 {
+    return decompose<Dim>(positions, ids, std::vector<long long>(positions.size(), 1), subdomains, method, comm);
+}
+
+template <int Dim>
+std::vector<int> decompose(const std::vector<Vec<Dim>>& positions, const std::vector<Index>& ids,
+                           const std::vector<long long>& weights, int subdomains, DecompositionSettings::Method method,
+                           const Communicator& comm)
+{
     if (subdomains < 1) throw Error("decompose: the number of subdomains must be at least 1");
-    if (ids.size() != positions.size()) {
-        throw Error("decompose: " + std::to_string(ids.size()) + " ids for " + std::to_string(positions.size())
-                    + " positions");
+    if (ids.size() != positions.size() || weights.size() != positions.size()) {
+        throw Error("decompose: " + std::to_string(ids.size()) + " ids and " + std::to_string(weights.size())
+                    + " weights for " + std::to_string(positions.size()) + " positions");
     }
     for (const Vec<Dim>& x : positions) {
         if (!x.allFinite()) throw Error("decompose: a particle position is not finite");
+    }
+    for (long long w : weights) {
+        if (w < 1) throw Error("decompose: a particle weight is " + std::to_string(w) + " (at least 1)");
     }
     std::vector<int> part(positions.size(), 0);
     std::vector<std::size_t> all(positions.size());
     for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
     if (method == DecompositionSettings::Method::Rcb) {
-        Bisection<Dim>(positions, ids, part, comm).split(all, 0, subdomains);
+        Bisection<Dim>(positions, ids, weights, part, comm).split(all, 0, subdomains);
         return part;
     }
-    // sfc: the curve's index over the global bounding box, cut at the count quantiles.
+    // sfc: the curve's index over the global bounding box, cut at the weight quantiles.
     std::vector<Real> lo, hi;
     globalBox(positions, all, comm, lo, hi);
     std::vector<Member> keys(positions.size());
-    for (std::size_t i = 0; i < keys.size(); ++i) keys[i] = {morton<Dim>(positions[i], lo, hi), std::uint64_t(ids[i])};
-    const long long n = comm.sum((long long)positions.size());
+    long long w = 0;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+        keys[i] = {morton<Dim>(positions[i], lo, hi), std::uint64_t(ids[i]), weights[i]};
+        w += weights[i];
+    }
+    const long long n = comm.sum(w);
     for (int p = 1; p < subdomains; ++p) { // the first particle of subdomain p
         const long long first = n * p / subdomains;
         if (first == 0) continue;
@@ -218,5 +243,14 @@ template SPH_EXPORT std::vector<int> decompose<2>(const std::vector<Vec<2>>&, co
                                                   DecompositionSettings::Method, const Communicator&);
 template SPH_EXPORT std::vector<int> decompose<3>(const std::vector<Vec<3>>&, const std::vector<Index>&, int,
                                                   DecompositionSettings::Method, const Communicator&);
+template SPH_EXPORT std::vector<int> decompose<1>(const std::vector<Vec<1>>&, const std::vector<Index>&,
+                                                  const std::vector<long long>&, int, DecompositionSettings::Method,
+                                                  const Communicator&);
+template SPH_EXPORT std::vector<int> decompose<2>(const std::vector<Vec<2>>&, const std::vector<Index>&,
+                                                  const std::vector<long long>&, int, DecompositionSettings::Method,
+                                                  const Communicator&);
+template SPH_EXPORT std::vector<int> decompose<3>(const std::vector<Vec<3>>&, const std::vector<Index>&,
+                                                  const std::vector<long long>&, int, DecompositionSettings::Method,
+                                                  const Communicator&);
 
 } // namespace sph

@@ -3,16 +3,26 @@
 #include "sph/parallel/DistributedSystem.hpp"
 
 #include "sph/core/Error.hpp"
-#include "sph/parallel/Halo.hpp"
+#include "sph/parallel/ExchangePlan.hpp"
 #include "sph/parallel/Migration.hpp"
+#include "sph/particles/NeighbourList.hpp"
 #include "SetFields.hpp"
 
 #include <algorithm>
+#include <set>
+#include <type_traits>
+#include <variant>
+#include <array>
 #include <cmath>
 
 namespace sph {
 
 namespace {
+
+// A fluid particle's cost in the decomposition relative to a wall particle's. (damBreak2D at dx
+// 0.005 on 2 processes: 2, 4, 8 and 16 ran within the machine's noise of each other; 1, the count
+// alone, gave one process 1.8 times the other's fluid at dx 0.01.)
+const long long fluidWeight = 4;
 
 // Keeps the particles whose owner is `rank`, in their order.
 template <int Dim>
@@ -27,42 +37,115 @@ void keepOwned(ParticleSet<Dim>& set, int rank)
     if (kept.size() != set.size()) set.permute(kept);
 }
 
-// Appends the halo's copies of every field of `set` (whose fields hold its owned particles).
-// Collective: a field is exchanged if it is in use on some process (a built-in field may be
-// empty everywhere), so that every process makes the same exchanges.
+// Appends the halo's copies of every field of `set` (whose fields hold its owned particles), or
+// refreshes them (fields of owned + halo entries). Collective: a field is exchanged if it is in
+// use on some process (a built-in field may be empty everywhere), so that every process makes
+// the same exchanges.
 template <int Dim>
-void appendHalo(ParticleSet<Dim>& set, const HaloExchange<Dim>& halo, const Communicator& comm)
+void updateHalo(ParticleSet<Dim>& set, const HaloExchange<Dim>& halo, const Communicator& comm)
 {
     std::vector<long long> used;
     parallel::forEachField(set, [&](const std::string&, auto& field) { used.push_back((long long)field.size()); });
     comm.sum(used);
     std::size_t k = 0;
     parallel::forEachField(set, [&](const std::string&, auto& field) {
-        if (used[k++] != 0) halo.update(field);
+        if (used[k++] == 0) return;
+        // A field the solver made after the rebuild holds zeros for the halo: resize it to owned
+        // entries only, as at a rebuild, so that update appends the owners' values.
+        if (field.size() != halo.owned() && field.size() != halo.owned() + halo.size()) field.resize(halo.owned());
+        halo.update(field);
     });
+}
+// The master's names on every process (collective).
+std::vector<std::string> masterNames(const std::vector<std::string>& names, const Communicator& comm)
+{
+    std::vector<char> packed;
+    if (comm.master()) {
+        for (const std::string& n : names) packed.insert(packed.end(), n.c_str(), n.c_str() + n.size() + 1);
+    }
+    std::vector<std::vector<char>> send(std::size_t(comm.size()));
+    if (comm.master()) send.assign(std::size_t(comm.size()), packed);
+    const std::vector<char> got = comm.exchange(send);
+    std::vector<std::string> out;
+    for (std::size_t at = 0; at < got.size(); at += out.back().size() + 1) out.emplace_back(got.data() + at);
+    return out;
+}
+
+// The owned particles' fields in `fields` on the master, in rank order (collective). The set
+// there has every field of `set` (the same on every process: updateHalo relies on it too), the
+// others empty.
+template <int Dim>
+ParticleSet<Dim> gatherFields(ParticleSet<Dim>& set, const std::set<std::string>& fields, const Communicator& comm)
+{
+    const std::vector<int>& owner = set.integer("owner");
+    std::vector<std::vector<std::size_t>> lists(std::size_t(comm.size()));
+    for (std::size_t i = 0; i < set.size(); ++i) {
+        if (owner[i] == comm.rank()) lists[0].push_back(i);
+    }
+    const ExchangePlan plan(lists, set.size(), comm);
+    ParticleSet<Dim> out(set.name());
+    for (auto& kv : set.scalarFields()) if (set.hasScalar(kv.first)) out.scalar(kv.first);
+    for (auto& kv : set.vectorFields()) if (set.hasVector(kv.first)) out.vector(kv.first);
+    for (auto& kv : set.integerFields()) if (set.hasInteger(kv.first)) out.integer(kv.first);
+    // The two sets' fields in the same order: collect the source's, then walk the result's.
+    using Field = std::variant<std::vector<Vec<Dim>>*, std::vector<Index>*, std::vector<Real>*, std::vector<int>*>;
+    std::vector<Field> from;
+    parallel::forEachField(set, [&](const std::string&, auto& field) { from.push_back(&field); });
+    std::size_t k = 0;
+    parallel::forEachField(out, [&](const std::string& name, auto& field) {
+        using T = std::decay_t<decltype(field)>;
+        const T& source = *std::get<T*>(from[k++]);
+        if (fields.count(name) && !source.empty()) field = plan.exchange(source);
+        else field.clear();
+    });
+    return out;
 }
 
 } // namespace
 
 template <int Dim>
 DistributedSystem<Dim>::DistributedSystem(FluidSystem<Dim>& system, Real width, DecompositionSettings::Method method,
-                                          const Communicator& comm)
-    : s_(system), width_(width), method_(method), comm_(comm)
+                                          const Communicator& comm, Real haloSkin, Real sortCell)
+    : s_(system), width_(width), method_(method), comm_(comm), haloSkin_(haloSkin), sortCell_(sortCell)
 {
     if (!(width > 0) || !std::isfinite(width)) {
         throw Error("DistributedSystem: the halo width must be positive and finite (three kernel radii "
                     "plus the step's drift), not " + std::to_string(width));
+    }
+    if (!(haloSkin >= 0) || !std::isfinite(haloSkin)) {
+        throw Error("DistributedSystem: the halo skin must be at least 0 and finite, not " + std::to_string(haloSkin));
     }
     redistribute();
     addHalo();
 }
 
 template <int Dim>
-void DistributedSystem<Dim>::beforeStep()
+bool DistributedSystem<Dim>::beforeStep()
 {
+    if (haloSkin_ > 0 && !movedTooFar()) {
+        refreshHalo();
+        return false;
+    }
     dropHalo();
     redistribute();
     addHalo();
+    return true;
+}
+
+template <int Dim>
+bool DistributedSystem<Dim>::movedTooFar() const
+{
+    const std::vector<Vec<Dim>>& x = s_.fluid.position;
+    Real moved2 = 0.0;
+    for (std::size_t i = 0; i < xBuilt_.size(); ++i) moved2 = std::max(moved2, (x[i] - xBuilt_[i]).squaredNorm());
+    return 4.0 * comm_.max(moved2) >= haloSkin_ * haloSkin_;
+}
+
+template <int Dim>
+void DistributedSystem<Dim>::refreshHalo()
+{
+    updateHalo(s_.fluid, fluidHalo_, comm_);
+    updateHalo(s_.wall, wallHalo_, comm_);
 }
 
 template <int Dim>
@@ -84,6 +167,21 @@ std::size_t DistributedSystem<Dim>::ownedWall() const
 {
     const std::vector<int>& owner = s_.wall.integer("owner");
     return std::size_t(std::count(owner.begin(), owner.end(), comm_.rank()));
+}
+
+template <int Dim>
+std::string DistributedSystem<Dim>::summary() const
+{
+    const std::size_t f = ownedFluid(), w = ownedWall();
+    const std::array<long long, 4> mine{(long long)f, (long long)w, (long long)(s_.fluid.size() - f),
+                                        (long long)(s_.wall.size() - w)};
+    std::string out;
+    int r = 0;
+    for (const auto& n : comm_.allGather(mine)) {
+        out += "  process " + std::to_string(r++) + ": " + std::to_string(n[0]) + " fluid + " + std::to_string(n[1])
+               + " wall particles, halo " + std::to_string(n[2]) + " + " + std::to_string(n[3]) + "\n";
+    }
+    return out;
 }
 
 template <int Dim>
@@ -114,7 +212,11 @@ void DistributedSystem<Dim>::redistribute()
     x.insert(x.end(), s_.wall.position.begin(), s_.wall.position.end());
     std::vector<Index> ids(s_.fluid.id);
     for (Index id : s_.wall.id) ids.push_back(id + wallOffset);
-    const std::vector<int> part = decompose<Dim>(x, ids, comm_.size(), method_, comm_);
+    // Weighted by cost: a wall particle is a source in its fluid neighbours' pair loops, and a
+    // target only of the pressure extrapolation; a fluid particle, the target of every loop.
+    std::vector<long long> weight(s_.fluid.size(), fluidWeight);
+    weight.resize(x.size(), 1);
+    const std::vector<int> part = decompose<Dim>(x, ids, weight, comm_.size(), method_, comm_);
     const std::size_t nf = s_.fluid.size();
     migrate(s_.fluid, std::vector<int>(part.begin(), part.begin() + std::ptrdiff_t(nf)), comm_);
     migrate(s_.wall, std::vector<int>(part.begin() + std::ptrdiff_t(nf), part.end()), comm_);
@@ -127,11 +229,19 @@ void DistributedSystem<Dim>::redistribute()
 template <int Dim>
 void DistributedSystem<Dim>::addHalo()
 {
+    // The owned particles in cell order first (they stay in it until the next rebuild), so that
+    // the halo lists index them as the pair loops will.
+    if (sortCell_ > 0) {
+        if (s_.fluid.size() > 0) sortByCell(s_.fluid, sortCell_);
+        if (s_.wall.size() > 0) sortByCell(s_.wall, sortCell_);
+    }
     const std::vector<Box<Dim>> boxes = gatherBoxes(boundingBox<Dim>({&s_.fluid.position, &s_.wall.position}), comm_);
-    const HaloExchange<Dim> fluidHalo(s_.fluid.position, boxes, width_, comm_);
-    const HaloExchange<Dim> wallHalo(s_.wall.position, boxes, width_, comm_);
-    appendHalo(s_.fluid, fluidHalo, comm_);
-    appendHalo(s_.wall, wallHalo, comm_);
+    fluidHalo_ = HaloExchange<Dim>(s_.fluid.position, boxes, width_ + haloSkin_, comm_);
+    wallHalo_ = HaloExchange<Dim>(s_.wall.position, boxes, width_ + haloSkin_, comm_);
+    xBuilt_ = s_.fluid.position;
+    updateHalo(s_.fluid, fluidHalo_, comm_);
+    updateHalo(s_.wall, wallHalo_, comm_);
+    ++rebuilds_;
 }
 
 template <int Dim>
@@ -146,6 +256,24 @@ FluidSystem<Dim> DistributedSystem<Dim>::gathered() const
         std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return set->id[a] < set->id[b]; });
         set->permute(order);
     }
+    return all;
+}
+
+template <int Dim>
+FluidSystem<Dim> DistributedSystem<Dim>::gathered(const std::vector<std::string>& fields) const
+{
+    const std::vector<std::string> names = masterNames(fields, comm_);
+    const std::set<std::string> wanted(names.begin(), names.end());
+    FluidSystem<Dim> all;
+    all.fluid = gatherFields(s_.fluid, wanted, comm_);
+    all.wall = gatherFields(s_.wall, wanted, comm_);
+    all.time = s_.time;
+    all.step = s_.step;
+    all.dt = s_.dt;
+    all.dx = s_.dx;
+    all.rho0 = s_.rho0;
+    all.gravity = s_.gravity;
+    all.periodic = s_.periodic;
     return all;
 }
 

@@ -22,6 +22,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <vector>
 #ifdef _OPENMP
@@ -231,7 +232,9 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
             s.wall.resize(0);
         }
         const Real radius = solver.kernel().support() * solver.h();
-        distributed = std::make_unique<DistributedSystem<Dim>>(s, 3.0 * radius + 0.5 * s.dx, d.method, comm);
+        distributed = std::make_unique<DistributedSystem<Dim>>(s, 3.0 * radius + 0.5 * s.dx, d.method, comm,
+                                                               d.haloSkin * solver.h(), radius);
+        solver.setKeepOrder(true); // the halo's layout (owned, then halo) is the distributed system's
     }
     solver.initialise(restart && s.fluid.hasVector("acceleration") && s.fluid.hasScalar("densityRate"));
     // What the function objects and the output read: the whole system, on the master (in a
@@ -240,6 +243,10 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     auto gather = [&] {
         if (distributed) all = distributed->gathered();
     };
+    // After a step that is not an output, the function objects that are due get only the fields
+    // they read (all of them, if one reads every field), gathered without sorting.
+    std::vector<std::string> foFields;
+    bool foReadEvery = false;
     auto whole = [&]() -> FluidSystem<Dim>& { return distributed ? all : s; };
 
     FunctionObjectContext ctx;
@@ -253,6 +260,27 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         if (comm.master()) functions = FunctionObject::New(*fd, ctx);
         else c.controlDict().checkUnknownKeys({"application", "libs", "functions"});
     }
+
+    if (distributed) {
+        std::set<std::string> fields(FunctionObject::stateFields().begin(), FunctionObject::stateFields().end());
+        for (auto& fo : functions) {
+            const FunctionObject::FieldsRead r = fo->fieldsRead();
+            foReadEvery = foReadEvery || r.every;
+            fields.insert(r.extra.begin(), r.extra.end());
+        }
+        foReadEvery = comm.max(Real(foReadEvery)) > 0;
+        foFields.assign(fields.begin(), fields.end());
+    }
+    // Gathers for the function objects if one is due (collective); whether they are to run.
+    auto gatherForFunctions = [&](bool output) {
+        if (!distributed) return true;
+        bool due = false;
+        for (auto& fo : functions) due = due || fo->isDue(s.step, s.time);
+        if (!output && comm.max(Real(due)) == 0) return false;
+        if (output || foReadEvery) all = distributed->gathered();
+        else all = distributed->gathered(foFields);
+        return true;
+    };
 
     // Every keyword of the files the solver owns must have been read by now.
     c.controlDict().checkUnknownKeys({"application", "libs", "functions"});
@@ -296,6 +324,10 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
               << "  kernel " << c.dict("system/sphSchemes").subDict("kernel").get<std::string>("type")
               << ", correction " << solver.correction().type() << ", c0 " << solver.eos().c0() << " m/s"
               << (restart ? ", restart" : "") << " from time " << startDir << "\n";
+    if (distributed) {
+        const std::string parts = distributed->summary();
+        std::cout << parts;
+    }
     gather();
     for (auto& fo : functions) fo->execute(whole());
 
@@ -321,11 +353,11 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         const double cpuStart = threads.enabled() ? ThreadAdapter::processCpuSeconds() : 0.0;
         StepReport rep;
         if (distributed) {
-            if (summary.steps > 0) distributed->beforeStep(); // the first halo came with the set-up
+            // The first halo came with the set-up; a new one holds other particles.
+            if (summary.steps > 0 && distributed->beforeStep()) solver.requestNeighbourRebuild();
             Real v2 = 0.0, a2 = 0.0;
             distributed->maxima(v2, a2);
             rep = solver.stableStep(v2, a2);
-            solver.requestNeighbourRebuild(); // another set of particles than the last step's
         } else {
             rep = solver.stableStep();
         }
@@ -361,8 +393,9 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
                << "/ and " << fluidPvd.path().filename().string();
             throw Error(ss.str());
         }
-        gather();
-        for (auto& fo : functions) fo->execute(whole());
+        if (gatherForFunctions(landed)) {
+            for (auto& fo : functions) fo->execute(whole());
+        }
         if (threads.enabled()) {
             const std::string changed = threads.record(std::chrono::duration<double>(Clock::now() - stepStart).count(),
                                                        ThreadAdapter::processCpuSeconds() - cpuStart);
@@ -385,11 +418,12 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     }
     summary.wallSeconds = std::chrono::duration<double>(Clock::now() - start).count();
     summary.particleSteps = Real(nParticles) * Real(summary.steps);
-    std::printf("End: %lld steps in %s: %.3g particle-steps/s, %.3g interactions/s; %zu neighbour searches;"
+    std::printf("End: %lld steps in %s: %.3g particle-steps/s, %.3g interactions/s; %zu neighbour searches%s;"
                 " fallbacks at the end: %d\n",
                 static_cast<long long>(summary.steps), formatSeconds(summary.wallSeconds).c_str(),
                 summary.particleSteps / std::max(summary.wallSeconds, 1e-300),
-                summary.interactions / std::max(summary.wallSeconds, 1e-300), solver.neighbourRebuilds(), [&] {
+                summary.interactions / std::max(summary.wallSeconds, 1e-300), solver.neighbourRebuilds(),
+                distributed ? (", " + std::to_string(distributed->rebuilds()) + " halo rebuilds").c_str() : "", [&] {
                     int n = 0;
                     for (int l : s.fluid.integer("fallbackLevel")) n += l > 0;
                     return n;

@@ -293,7 +293,7 @@ bool WcsphSolver<Dim>::canRecompute() const
 template <int Dim>
 void WcsphSolver<Dim>::initialise(bool ratesFromState)
 {
-    if (!s_.wall.position.empty()) sortByCell(s_.wall, radius_ + skin_);
+    if (!s_.wall.position.empty() && !keepOrder_) sortByCell(s_.wall, radius_ + skin_);
     rebuild_ = true;
     // The solver's own fields exist from the start (sized with the set, zero until computed).
     for (const char* field : {"densityRate", "kernelSum"}) s_.fluid.scalar(field);
@@ -730,7 +730,9 @@ void WcsphSolver<Dim>::rebuildNeighbours()
     // at every sortEvery-th search in between. The schedule counts from the last output, so a
     // restart from an output sorts at the same steps as the uninterrupted run.
     constexpr int sortEvery = 8;
-    if (rebuild_ || ++searchesSinceSort_ >= sortEvery) {
+    if (keepOrder_) {
+        // The order belongs to the caller (a parallel run's owned particles, then its halo).
+    } else if (rebuild_ || ++searchesSinceSort_ >= sortEvery) {
         sortByCell(f, reach);
         searchesSinceSort_ = 0;
     }

@@ -44,6 +44,23 @@ public:
     const std::string& name() const { return name_; }
     const FunctionObjectContext& context() const { return context_; }
 
+    // The fields it reads, which a -parallel run gathers for it on the master (the fewer, the
+    // cheaper): every field by default, so that a plugin's function object works unchanged; the
+    // built-in ones read the particles' state (stateFields) and the extra fields they name.
+    struct FieldsRead {
+        bool every = true;
+        std::vector<std::string> extra; // besides the state, when not every
+    };
+    virtual FieldsRead fieldsRead() const { return {}; }
+    // position, id, velocity, mass, density, pressure, volume and h, of the fluid and walls.
+    static const std::vector<std::string>& stateFields();
+    // Whether execute() at this step and time would write (it does not count as a call).
+    bool isDue(Index step, Real time) const
+    {
+        if (writeInterval_ > 0) return slotOf(time) > lastSlot_;
+        return writeEvery_ <= 1 || step % writeEvery_ == 0;
+    }
+
     // Called after every step (and once at the start); writes when the step is due.
     void execute(const FluidSystem<1>& s) { if (due(s.step, s.time)) write(s); }
     void execute(const FluidSystem<2>& s) { if (due(s.step, s.time)) write(s); }
@@ -65,19 +82,15 @@ protected:
     std::optional<DataFile> file_; // the model's rows, if it writes any
 
 private:
+    // The multiple of the interval a time has reached (a relative 1e-9 tolerance, so a step
+    // that lands on a multiple up to round-off counts).
+    Index slotOf(Real time) const { return Index(std::floor(time / writeInterval_ * (1.0 + 1e-9) + 1e-9)); }
     bool due(Index step, Real time)
     {
-        if (writeInterval_ > 0) {
-            // The multiple of the interval this time has reached (a relative 1e-9 tolerance, so
-            // a step that lands on a multiple up to round-off counts).
-            const auto slot = Index(std::floor(time / writeInterval_ * (1.0 + 1e-9) + 1e-9));
-            if (slot <= lastSlot_) return false;
-            lastSlot_ = slot;
-            return true;
-        }
-        return writeEvery_ <= 1 || step % writeEvery_ == 0;
+        if (!isDue(step, time)) return false;
+        if (writeInterval_ > 0) lastSlot_ = slotOf(time);
+        return true;
     }
-
     std::string name_;
     FunctionObjectContext context_;
     Index writeEvery_;
@@ -89,6 +102,8 @@ template <class Model>
 class FunctionObjectOf : public FunctionObject {
 public:
     using FunctionObject::FunctionObject;
+    // The built-in models read the state alone unless they say otherwise.
+    FieldsRead fieldsRead() const override { return {false, {}}; }
     void write(const FluidSystem<1>& s) override { static_cast<Model&>(*this).template writeRow<1>(s); }
     void write(const FluidSystem<2>& s) override { static_cast<Model&>(*this).template writeRow<2>(s); }
     void write(const FluidSystem<3>& s) override { static_cast<Model&>(*this).template writeRow<3>(s); }

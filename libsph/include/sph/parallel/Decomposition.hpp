@@ -27,6 +27,10 @@ struct DecompositionSettings {
     enum class Method { Rcb, Sfc };
     int subdomains = 1;
     Method method = Method::Rcb;
+    // haloSkin: how much wider than it must be the halo is built, in units of h, so that it
+    // serves until some particle has moved half of that (sph/parallel/DistributedSystem.hpp);
+    // 0 rebuilds it before every step.
+    Real haloSkin = 1.0;
 };
 
 // system/decomposeParDict of the case for a run on `processes` processes: sph::Error naming the
@@ -39,6 +43,13 @@ SPH_EXPORT DecompositionSettings readDecomposition(Case& c, int processes);
 template <int Dim>
 SPH_EXPORT std::vector<int> decompose(const std::vector<Vec<Dim>>& positions, const std::vector<Index>& ids,
                                       int subdomains, DecompositionSettings::Method method,
+                                      const Communicator& comm = Communicator::world());
+// The same with a weight (at least 1) per particle: the subdomains get equal total weights
+// (the cost of a particle: a fluid particle's pair loops weigh more than a wall particle's).
+template <int Dim>
+SPH_EXPORT std::vector<int> decompose(const std::vector<Vec<Dim>>& positions, const std::vector<Index>& ids,
+                                      const std::vector<long long>& weights, int subdomains,
+                                      DecompositionSettings::Method method,
                                       const Communicator& comm = Communicator::world());
 
 } // namespace sph

@@ -17,17 +17,26 @@
 // neighbour search every step; overlapping the exchange with the interior comes later.
 //
 // Each particle carries its owner in the integer field `owner` (written with the output, as
-// OpenFOAM's decomposePar -cellDist). The fluid is re-decomposed before every step (with the walls
-// too, so that each subdomain's walls are those next to its fluid), and particles that moved
-// migrate to their new subdomain. Not yet: particle shifting and surface tension (a global
-// maximum speed, more layers of neighbours), periodic images, and re-decomposing only when the
-// load is out of balance (today: before every step).
+// OpenFOAM's decomposePar -cellDist). With a halo skin of 0, the fluid is re-decomposed before
+// every step (with the walls too, so that each subdomain's walls are those next to its fluid),
+// particles that moved migrate to their new subdomain and the halo is built afresh. With a skin
+// s > 0 the halo is built s wider and kept, as a Verlet list is, until some fluid particle has
+// moved s / 2 since: until then no pair can have come within the width that was not within
+// width + s, and each step only refreshes the halo's fields from their owners (one exchange a
+// field, no decomposition, migration or search). The order of the particles is then this class's
+// (owned ones sorted by cell, then the halo by source process): the solver must keep it
+// (WcsphSolver::setKeepOrder). Not yet: particle shifting and surface tension (a global maximum
+// speed, more layers of neighbours), periodic images, and re-decomposing only when the load is
+// out of balance (today: at every rebuild).
 #include "sph/core/Export.hpp"
 #include "sph/parallel/Communicator.hpp"
 #include "sph/parallel/Decomposition.hpp"
+#include "sph/parallel/Halo.hpp"
 #include "sph/physics/FluidSystem.hpp"
 
 #include <cstddef>
+#include <string>
+#include <vector>
 
 namespace sph {
 
@@ -36,12 +45,21 @@ class SPH_EXPORT DistributedSystem {
 public:
     // `system` holds, on each process, its share of the particles (any share: all of them on
     // the master, say, or none); they are decomposed and migrated here (collective).
+    // haloSkin: see above (0: rebuild before every step); sortCell > 0: the owned particles are
+    // sorted by cells of that size at every rebuild (memory locality for the pair loops).
     DistributedSystem(FluidSystem<Dim>& system, Real width, DecompositionSettings::Method method,
-                      const Communicator& comm = Communicator::world());
+                      const Communicator& comm = Communicator::world(), Real haloSkin = 0.0, Real sortCell = 0.0);
 
-    // Before a step (collective): drops the halo, re-decomposes the fluid and walls, migrates
-    // them and copies in the fresh halo of both sets.
-    void beforeStep();
+    // Before a step (collective): either drops the halo, re-decomposes the fluid and walls,
+    // migrates them and copies in a fresh halo of both sets, and returns true (the particles
+    // have changed: the solver must search afresh); or refreshes the halo's fields and returns
+    // false.
+    bool beforeStep();
+    // One line a process, for the log: its owned fluid and wall particles and its halo
+    // (collective; the master's answer holds every process).
+    std::string summary() const;
+    // Halo rebuilds so far (the construction's included).
+    std::size_t rebuilds() const { return rebuilds_; }
     // Drops the halo (after the last step, before output or comparison).
     void dropHalo();
 
@@ -55,6 +73,10 @@ public:
     // Every process's owned particles on the master, ordered by id (collective; an empty
     // system elsewhere): what the function objects and the output read.
     FluidSystem<Dim> gathered() const;
+    // The same with the named fields alone (of both sets; the others are empty on the master) and
+    // in the processes' order, not sorted: what the function objects read after a step, at a
+    // fraction of the cost. The names are the master's (collective; ignored elsewhere).
+    FluidSystem<Dim> gathered(const std::vector<std::string>& fields) const;
 
     const Communicator& communicator() const { return comm_; }
 
@@ -63,11 +85,19 @@ private:
     // then owned here (field `owner`).
     void redistribute();
     void addHalo();
+    // The halo's fields from their owners (the halo of the last addHalo, its layout unchanged).
+    void refreshHalo();
+    // Whether some process's fluid has moved haloSkin / 2 since the last rebuild (collective).
+    bool movedTooFar() const;
 
     FluidSystem<Dim>& s_;
     Real width_;
     DecompositionSettings::Method method_;
     const Communicator& comm_;
+    Real haloSkin_, sortCell_;
+    HaloExchange<Dim> fluidHalo_, wallHalo_;
+    std::vector<Vec<Dim>> xBuilt_; // the owned fluid's positions at the last rebuild
+    std::size_t rebuilds_ = 0;
 };
 
 extern template class DistributedSystem<1>;

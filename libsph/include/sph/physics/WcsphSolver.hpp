@@ -228,6 +228,10 @@ public:
     // says: called after every output, so that a restart from that output takes exactly the
     // steps the uninterrupted run takes.
     void requestNeighbourRebuild() { rebuild_ = true; }
+    // Never re-order the particles (the searches sort them by cell otherwise): for a caller that
+    // indexes them, a parallel run's halo (sph/parallel/DistributedSystem.hpp), which sorts them
+    // itself. Call before initialise().
+    void setKeepOrder(bool keep) { keepOrder_ = keep; }
     // Neighbour searches (Verlet list rebuilds) so far.
     std::size_t neighbourRebuilds() const { return rebuilds_; }
 
@@ -333,6 +337,7 @@ private:
     std::vector<Vec<Dim>> xSearched_; // fluid positions at the last search
     Real skin_ = 0.0;
     bool rebuild_ = true;
+    bool keepOrder_ = false; // setKeepOrder
     struct StepMaxima {
         Index step = -1; // the state's step number they belong to
         Real v2 = 0.0, a2 = 0.0;
