@@ -171,3 +171,49 @@ TEST(MpiDistributedStep, PlainWithDeltaSphMatchesOneProcess)
     expectSameAsOneProcess("Plain", "correction { type none; }\ndensityDiffusion { type deltaSPH; delta 0.1; }\n"
                                     "artificialViscosity { alpha 0.02; }\n");
 }
+
+// Load balancing by measured work: process 0 reports three times the others' work, an imbalance
+// of 3P / (P + 2) > maxImbalance; each process multiplies its particles' cost factors by its
+// work per unit of weight relative to the mean, and the next decomposition balances the
+// weights so corrected: process 0's region costs 3P / (P + 2) a unit, so it ends with less than
+// 1/P of the particles (a third on 2 processes: the cut moves to where the corrected weights of
+// the old regions balance). With equal work afterwards nothing changes.
+TEST(MpiDistributedStep, MeasuredWorkShrinksTheBusyProcess)
+{
+    const Communicator& comm = Communicator::world();
+    const fs::path dir = writeCase("Balance", "correction { type none; }\n", comm);
+    Case c(dir);
+    FluidSystem<2> s = generated(c);
+    if (!comm.master()) {
+        s.fluid.resize(0);
+        s.wall.resize(0);
+    }
+    DistributedSystem<2> d(s, 0.1, DecompositionSettings::Method::Rcb, comm, 0.0, 0.0, 1.2);
+    auto share = [&](bool corrected) { // this process's part of the (corrected) weight
+        Real mine = 0.0;
+        for (std::size_t i = 0; i < s.fluid.size(); ++i) {
+            if (s.fluid.integer("owner")[i] == comm.rank()) mine += 4.0 * (corrected ? s.fluid.scalar("cost")[i] : 1.0);
+        }
+        for (std::size_t i = 0; i < s.wall.size(); ++i) {
+            if (s.wall.integer("owner")[i] == comm.rank()) mine += corrected ? s.wall.scalar("cost")[i] : 1.0;
+        }
+        return mine / comm.sum(mine);
+    };
+    const Real p = comm.size();
+    EXPECT_NEAR(share(false), 1.0 / p, 0.01) << "balanced by weight at the start";
+    d.addWork(comm.rank() == 0 ? 3.0 : 1.0);
+    d.beforeStep();
+    EXPECT_NEAR(d.imbalance(), 3.0 * p / (p + 2.0), 1e-12);
+    EXPECT_EQ(d.rebalances(), 1u);
+    EXPECT_NEAR(share(true), 1.0 / p, 0.01) << "balanced by the corrected weight: process " << comm.rank();
+    const Real base = share(false);
+    if (comm.rank() == 0) EXPECT_LT(base, 1.0 / p - 0.05) << "the busy process must shrink";
+    if (comm.size() == 2) EXPECT_NEAR(base, comm.rank() == 0 ? 1.0 / 3.0 : 2.0 / 3.0, 0.01);
+    d.addWork(1.0);
+    d.beforeStep();
+    EXPECT_NEAR(d.imbalance(), 1.0, 1e-12);
+    EXPECT_EQ(d.rebalances(), 1u) << "no rebalancing below maxImbalance";
+    EXPECT_NEAR(share(false), base, 0.005) << "the decomposition stays: process " << comm.rank();
+    comm.barrier();
+    if (comm.master()) fs::remove_all(dir);
+}

@@ -229,6 +229,10 @@ TEST(Decomposition, DecomposeParDict)
         Case c(dir);
         EXPECT_EQ(readDecomposition(c, 2).haloSkin, 0.5);
     }
+    const std::string imbalance = errorOf("numberOfSubdomains 2;\nmaxImbalance 0.9;\n", 2);
+    for (const char* part : {"line 2", "maxImbalance", "at least 1"}) {
+        EXPECT_NE(imbalance.find(part), std::string::npos) << "'" << part << "' not in: " << imbalance;
+    }
     const std::string skin = errorOf("numberOfSubdomains 2;\nhaloSkin -1;\n", 2);
     for (const char* part : {"line 2", "haloSkin", "at least 0"}) {
         EXPECT_NE(skin.find(part), std::string::npos) << "'" << part << "' not in: " << skin;

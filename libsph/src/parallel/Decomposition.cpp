@@ -41,6 +41,11 @@ DecompositionSettings readDecomposition(Case& c, int processes)
         d.error("haloSkin", "haloSkin " + std::to_string(s.haloSkin) + " is not a length",
                 "a number of smoothing lengths h, at least 0 (0: a new halo before every step; default 1)");
     }
+    s.maxImbalance = d.getOrDefault<Real>("maxImbalance", s.maxImbalance);
+    if (!(s.maxImbalance >= 1) || !std::isfinite(s.maxImbalance)) {
+        d.error("maxImbalance", "maxImbalance " + std::to_string(s.maxImbalance) + " is below 1",
+                "the largest max/mean of the processes' work to accept, at least 1 (default 1.2)");
+    }
     d.checkUnknownKeys({});
     return s;
 }

@@ -105,12 +105,17 @@ ParticleSet<Dim> gatherFields(ParticleSet<Dim>& set, const std::set<std::string>
 
 template <int Dim>
 DistributedSystem<Dim>::DistributedSystem(FluidSystem<Dim>& system, Real width, DecompositionSettings::Method method,
-                                          const Communicator& comm, Real haloSkin, Real sortCell)
-    : s_(system), width_(width), method_(method), comm_(comm), haloSkin_(haloSkin), sortCell_(sortCell)
+                                          const Communicator& comm, Real haloSkin, Real sortCell,
+                                          Real maxImbalance)
+    : s_(system), width_(width), method_(method), comm_(comm), haloSkin_(haloSkin), sortCell_(sortCell),
+      maxImbalance_(maxImbalance)
 {
     if (!(width > 0) || !std::isfinite(width)) {
         throw Error("DistributedSystem: the halo width must be positive and finite (three kernel radii "
                     "plus the step's drift), not " + std::to_string(width));
+    }
+    if (!(maxImbalance >= 1)) {
+        throw Error("DistributedSystem: the largest imbalance must be at least 1, not " + std::to_string(maxImbalance));
     }
     if (!(haloSkin >= 0) || !std::isfinite(haloSkin)) {
         throw Error("DistributedSystem: the halo skin must be at least 0 and finite, not " + std::to_string(haloSkin));
@@ -201,6 +206,47 @@ void DistributedSystem<Dim>::maxima(Real& vmax2, Real& amax2) const
     amax2 = m[1];
 }
 
+// A particle's weight in the decomposition: its base cost (a fluid particle 4 wall particles)
+// times its measured cost factor, in units of 1/1024.
+long long weightOf(long long base, Real cost) { return std::max(1LL, std::llround(1024.0 * Real(base) * cost)); }
+
+template <int Dim>
+void DistributedSystem<Dim>::balance()
+{
+    // The work each process measured since the last decomposition, and its particles' weight
+    // then: if the busiest took more than maxImbalance times the mean, each process multiplies
+    // its particles' cost factors (field `cost`, which migrates with them) by what a unit of its
+    // weight cost, relative to the mean: a region of more pairs per particle, or a slower core,
+    // gets a smaller subdomain. Below the threshold the factors stay (the timings are noisy).
+    std::vector<Real>& fc = s_.fluid.scalar("cost");
+    std::vector<Real>& wc = s_.wall.scalar("cost");
+    for (std::vector<Real>* c : {&fc, &wc}) {
+        for (Real& x : *c) if (!(x > 0)) x = 1.0; // new particles: the base cost
+    }
+    Real mine = 0.0;
+    for (std::size_t i = 0; i < fc.size(); ++i) mine += Real(fluidWeight) * fc[i];
+    for (Real x : wc) mine += x;
+    const std::vector<std::array<Real, 2>> all = comm_.allGather(std::array<Real, 2>{work_, mine});
+    const bool measured = work_ > 0;
+    work_ = 0.0;
+    Real busiest = 0.0, total = 0.0, weight = 0.0;
+    for (const auto& a : all) {
+        busiest = std::max(busiest, a[0]);
+        total += a[0];
+        weight += a[1];
+    }
+    if (!(total > 0) || !(weight > 0) || comm_.max(Real(measured)) == 0) return; // nothing measured yet
+    imbalance_ = busiest * Real(all.size()) / total;
+    if (imbalance_ <= maxImbalance_) return;
+    const auto& me = all[std::size_t(comm_.rank())];
+    // Bounded, so that one noisy measurement cannot starve a process.
+    const Real relative = me[1] > 0 && me[0] > 0 ? std::clamp((me[0] / me[1]) / (total / weight), 0.25, 4.0) : 1.0;
+    for (std::vector<Real>* c : {&fc, &wc}) {
+        for (Real& x : *c) x *= relative;
+    }
+    ++rebalances_;
+}
+
 template <int Dim>
 void DistributedSystem<Dim>::redistribute()
 {
@@ -214,8 +260,11 @@ void DistributedSystem<Dim>::redistribute()
     for (Index id : s_.wall.id) ids.push_back(id + wallOffset);
     // Weighted by cost: a wall particle is a source in its fluid neighbours' pair loops, and a
     // target only of the pressure extrapolation; a fluid particle, the target of every loop.
-    std::vector<long long> weight(s_.fluid.size(), fluidWeight);
-    weight.resize(x.size(), 1);
+    balance();
+    std::vector<long long> weight;
+    weight.reserve(x.size());
+    for (Real c : s_.fluid.scalar("cost")) weight.push_back(weightOf(fluidWeight, c));
+    for (Real c : s_.wall.scalar("cost")) weight.push_back(weightOf(1, c));
     const std::vector<int> part = decompose<Dim>(x, ids, weight, comm_.size(), method_, comm_);
     const std::size_t nf = s_.fluid.size();
     migrate(s_.fluid, std::vector<int>(part.begin(), part.begin() + std::ptrdiff_t(nf)), comm_);

@@ -195,6 +195,17 @@ void checkParallelSupport(Case& c, const FluidSystem<Dim>& s, bool surfaceTensio
 
 } // namespace
 
+// The End line's part on a parallel run's halo and load balance.
+template <int Dim>
+std::string haloReport(const DistributedSystem<Dim>& d)
+{
+    std::ostringstream ss;
+    ss.precision(3);
+    ss << ", " << d.rebuilds() << " halo rebuilds; work max/mean " << d.imbalance() << " at the last, rebalanced "
+       << d.rebalances() << " times";
+    return ss.str();
+}
+
 template <int Dim>
 RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFactory<Dim>& surfaceForce)
 {
@@ -233,7 +244,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         }
         const Real radius = solver.kernel().support() * solver.h();
         distributed = std::make_unique<DistributedSystem<Dim>>(s, 3.0 * radius + 0.5 * s.dx, d.method, comm,
-                                                               d.haloSkin * solver.h(), radius);
+                                                               d.haloSkin * solver.h(), radius, d.maxImbalance);
         solver.setKeepOrder(true); // the halo's layout (owned, then halo) is the distributed system's
     }
     solver.initialise(restart && s.fluid.hasVector("acceleration") && s.fluid.hasScalar("densityRate"));
@@ -375,7 +386,9 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         }
         guard.beforeStep();
         lastGoodTime = s.time;
+        const auto work = distributed ? Clock::now() : Clock::time_point{};
         solver.step(rep.dt, &guard, guard.copy());
+        if (distributed) distributed->addWork(std::chrono::duration<double>(Clock::now() - work).count());
         if (landed) s.time = target; // output times come from the write index, not the sum of steps
         ++summary.steps;
         summary.interactions += Real(solver.pairs());
@@ -423,7 +436,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
                 static_cast<long long>(summary.steps), formatSeconds(summary.wallSeconds).c_str(),
                 summary.particleSteps / std::max(summary.wallSeconds, 1e-300),
                 summary.interactions / std::max(summary.wallSeconds, 1e-300), solver.neighbourRebuilds(),
-                distributed ? (", " + std::to_string(distributed->rebuilds()) + " halo rebuilds").c_str() : "", [&] {
+                distributed ? haloReport(*distributed).c_str() : "", [&] {
                     int n = 0;
                     for (int l : s.fluid.integer("fallbackLevel")) n += l > 0;
                     return n;

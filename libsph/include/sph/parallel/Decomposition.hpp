@@ -31,6 +31,9 @@ struct DecompositionSettings {
     // serves until some particle has moved half of that (sph/parallel/DistributedSystem.hpp);
     // 0 rebuilds it before every step.
     Real haloSkin = 1.0;
+    // maxImbalance: the max/mean over the processes of their measured work above which the
+    // decomposition weights the particles by what their work cost (DistributedSystem::addWork).
+    Real maxImbalance = 1.2;
 };
 
 // system/decomposeParDict of the case for a run on `processes` processes: sph::Error naming the

@@ -25,9 +25,12 @@
 // width + s, and each step only refreshes the halo's fields from their owners (one exchange a
 // field, no decomposition, migration or search). The order of the particles is then this class's
 // (owned ones sorted by cell, then the halo by source process): the solver must keep it
-// (WcsphSolver::setKeepOrder). Not yet: particle shifting and surface tension (a global maximum
-// speed, more layers of neighbours), periodic images, and re-decomposing only when the load is
-// out of balance (today: at every rebuild).
+// (WcsphSolver::setKeepOrder). Each rebuild re-decomposes the particles weighted by their cost:
+// a fluid particle 4 wall particles, times a factor (field `cost`) that the measured work of
+// their process corrects once the imbalance exceeds maxImbalance (addWork). Not yet: particle
+// shifting and surface tension (a global maximum speed, more layers of neighbours), periodic
+// images, and a halo of one kernel radius with the neighbours' per-particle results exchanged
+// between the passes (today's three radii compute the halo's rates and throw them away).
 #include "sph/core/Export.hpp"
 #include "sph/parallel/Communicator.hpp"
 #include "sph/parallel/Decomposition.hpp"
@@ -47,8 +50,20 @@ public:
     // the master, say, or none); they are decomposed and migrated here (collective).
     // haloSkin: see above (0: rebuild before every step); sortCell > 0: the owned particles are
     // sorted by cells of that size at every rebuild (memory locality for the pair loops).
+    // maxImbalance: see addWork.
     DistributedSystem(FluidSystem<Dim>& system, Real width, DecompositionSettings::Method method,
-                      const Communicator& comm = Communicator::world(), Real haloSkin = 0.0, Real sortCell = 0.0);
+                      const Communicator& comm = Communicator::world(), Real haloSkin = 0.0, Real sortCell = 0.0,
+                      Real maxImbalance = 1.2);
+
+    // The seconds this process spent stepping its particles (the caller's measurement). At each
+    // re-decomposition, if the busiest process worked more than maxImbalance times the mean
+    // since the last, the particles are weighted by what their process's work cost (load
+    // balancing by measured time).
+    void addWork(double seconds) { work_ += seconds; }
+    // max/mean of the work measured before the last re-decomposition (0 before any), and how
+    // often it exceeded maxImbalance.
+    Real imbalance() const { return imbalance_; }
+    std::size_t rebalances() const { return rebalances_; }
 
     // Before a step (collective): either drops the halo, re-decomposes the fluid and walls,
     // migrates them and copies in a fresh halo of both sets, and returns true (the particles
@@ -84,6 +99,8 @@ private:
     // Decomposes the owned fluid and walls together and migrates them; every particle here is
     // then owned here (field `owner`).
     void redistribute();
+    // The weights' cost factor from the measured work (collective; see addWork).
+    void balance();
     void addHalo();
     // The halo's fields from their owners (the halo of the last addHalo, its layout unchanged).
     void refreshHalo();
@@ -98,6 +115,10 @@ private:
     HaloExchange<Dim> fluidHalo_, wallHalo_;
     std::vector<Vec<Dim>> xBuilt_; // the owned fluid's positions at the last rebuild
     std::size_t rebuilds_ = 0;
+    Real maxImbalance_;
+    double work_ = 0.0;         // seconds of work since the last decomposition
+    Real imbalance_ = 0.0;
+    std::size_t rebalances_ = 0;
 };
 
 extern template class DistributedSystem<1>;
