@@ -4,8 +4,9 @@
 # on one; on 3 processes (oversubscribed on CI's 2 cores) restarted on 2. Every function-object
 # file must match the one-process run to 1e-9 (relative, row by row: the neighbour sums run in
 # another order), the surge front to 0.1%, and the parallel runs' fluid.pvd must list one file a
-# time with every particle. Last, an error on one process alone (the master cannot write its
-# output) must end every process with the error, not leave the others waiting.
+# time (.pvtp pieces, then .vtp after a restart on one process) with every particle. A restart
+# with a piece missing must name it. Last, an error on one process alone (the master cannot
+# write its piece) must end every process with the error, not leave the others waiting.
 # Usage: parallelRun.sh SOURCE_DIR BUILD_DIR WORK_DIR MPIEXEC
 set -u
 source=$1 build=$2 work=$3 mpiexec=$4
@@ -60,32 +61,50 @@ z2 = front(os.path.join(two, "postProcessing", "surgeFront", "0", "surgeFront.da
 assert abs(z1 - z2) <= 1e-3 * abs(z1), "front at the end: %g on one process, %g in parallel" % (z1, z2)
 PY
 python3 - "$work/$parallel" "$work/one" <<'PY' || exit 1
-# The series the parallel run wrote: one .vtp a time (the master writes the whole fluid, with the
-# writer the serial runs use, whose files VTK's reader opens in testParticleIO.cpp), each with
-# every particle.
+# The series the parallel run wrote: per time a .pvtp that names the
+# pieces the processes wrote, each a .vtp of the writer the serial runs use (VTK's readers open
+# them in testParticleIO.cpp and test/mpi/testMpiParallelIO.cpp), with every particle once in all.
 import os, re, sys
 import xml.etree.ElementTree as ET
-two, one = sys.argv[1:]
-sets = ET.parse(os.path.join(two, "fluid.pvd")).getroot().findall(".//DataSet")
+parallel, one = sys.argv[1:]
+sets = ET.parse(os.path.join(parallel, "fluid.pvd")).getroot().findall(".//DataSet")
 times = [float(d.get("timestep")) for d in sets]
 assert len(times) == 7 and abs(times[-1] - 0.3) < 1e-9, "times in the parallel fluid.pvd: %s" % times
 points = lambda path: int(re.search(rb'NumberOfPoints="(\d+)"', open(path, "rb").read(4096)).group(1))
 n = points(os.path.join(one, "0.3", "fluid.vtp"))
+kinds = set()
 for d in sets:
-    got = points(os.path.join(two, d.get("file")))
+    f = os.path.join(parallel, d.get("file"))
+    kinds.add(os.path.splitext(f)[1])
+    if f.endswith(".pvtp"):
+        pieces = [p.get("Source") for p in ET.parse(f).getroot().iter("Piece")]
+        got = sum(points(os.path.join(os.path.dirname(f), p)) for p in pieces)
+    else:
+        got = points(f)
     assert got == n, "%s: %d particles in the parallel output, %d in the serial" % (d.get("file"), got, n)
-print("parallelRun: fluid.pvd lists %d times of %d particles each, one file a time" % (len(times), n))
+# Written on 2 or 3 processes up to 0.2 s (pieces), on 1 or 2 after the restart.
+assert ".pvtp" in kinds, "no .pvtp in %s/fluid.pvd" % parallel
+print("parallelRun: %s/fluid.pvd lists %d times (%s) of %d particles each" % (os.path.basename(parallel), len(times), " and ".join(sorted(kinds)), n))
 PY
 done
 
-# The master alone writes the output: with a file where its first time directory goes, it fails
-# and the others must not wait for it forever (timeout: a hang fails the test, not CTest's limit).
-rm -rf "$work/broken" && cp -r "$work/case" "$work/broken" && echo "not a folder" > "$work/broken/0.05" || exit 1
+# A restart from pieces with one missing: an error naming it, on every process count.
+rm -rf "$work/missing" && cp -r "$work/three" "$work/missing" && rm -f "$work/missing/0.2/fluid_1.vtp" || exit 1
+(cd "$work/missing" && "$build/bin/damBreakFoam" "${set[@]}" -set system/controlDict:endTime=0.3 \
+    -set system/controlDict:startFrom=startTime -set system/controlDict:startTime=0.2) > "$work/missing/log" 2>&1
+[ $? = 0 ] && fail "a restart with a piece missing succeeded"
+grep -q "fluid_1.vtp" "$work/missing/log" || { tail -n 20 "$work/missing/log"; fail "the error does not name the missing piece"; }
+echo "parallelRun: a restart with a missing piece stops with: $(grep -m1 fluid_1.vtp "$work/missing/log")"
+
+# An error on the master alone: its piece of the walls cannot replace a folder of that name
+# (a non-empty one), the other processes' pieces are written; they must not wait for it forever
+# (timeout: a hang fails the test, not CTest's limit).
+rm -rf "$work/broken" && cp -r "$work/case" "$work/broken" && mkdir -p "$work/broken/0.05/wall_0.vtp/x" || exit 1
 (cd "$work/broken" && timeout 60 "$mpiexec" -np 2 --oversubscribe "$build/bin/damBreakFoam" -parallel "${set[@]}" \
     -set system/controlDict:endTime=0.2) > "$work/broken/log" 2>&1
 rc=$?
 [ $rc = 124 ] && fail "an error on the master left the other process waiting (killed after 60 s)"
 [ $rc = 0 ] && fail "the run with an unwritable time directory succeeded"
-grep -q "\[process 0\] --> damBreakFoam FATAL ERROR" "$work/broken/log" && grep -q "0.05/wall.vtp" "$work/broken/log" \
+grep -q "\[process 0\] --> damBreakFoam FATAL ERROR" "$work/broken/log" && grep -q "0.05/wall_0.vtp" "$work/broken/log" \
     || { tail -n 20 "$work/broken/log"; fail "no error naming process 0 and the file it could not write"; }
 echo "parallelRun: an error on the master ends the run (exit code $rc) with its message"

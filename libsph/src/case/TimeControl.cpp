@@ -29,10 +29,23 @@ TimeControl::TimeControl(Case& c)
 
 std::string TimeControl::startDirectory(Case& c, const std::string& setFile) const
 {
+    return startDirectory(c, std::vector<std::string>{setFile});
+}
+
+std::string TimeControl::startDirectory(Case& c, const std::vector<std::string>& setFiles) const
+{
+    auto holds = [&](const std::string& dir) {
+        for (const std::string& f : setFiles) {
+            if (c.has(dir + "/" + f)) return true;
+        }
+        return false;
+    };
+    std::string names;
+    for (const std::string& f : setFiles) names += (names.empty() ? "" : " or ") + f;
     if (!latest_) {
         const std::string name = sph::timeName(startTime_, precision_);
-        if (!c.has(name + "/" + setFile)) {
-            throw Error("No initial state " + name + "/" + setFile + " in " + c.root().string()
+        if (!holds(name)) {
+            throw Error("No initial state " + name + "/" + setFiles.front() + " in " + c.root().string()
                         + " (startFrom startTime; startTime " + name
                         + "): run generateParticles first");
         }
@@ -40,11 +53,11 @@ std::string TimeControl::startDirectory(Case& c, const std::string& setFile) con
     }
     std::string latest;
     for (const std::string& t : c.timeDirectories()) {
-        if (c.has(t + "/" + setFile)) latest = t;
+        if (holds(t)) latest = t;
     }
     if (latest.empty()) {
-        throw Error("startFrom latestTime: no time directory of " + c.root().string() + " holds "
-                    + setFile + " (system/controlDict)");
+        throw Error("startFrom latestTime: no time directory of " + c.root().string() + " holds " + names
+                    + " (system/controlDict)");
     }
     return latest;
 }

@@ -1,5 +1,6 @@
 // Memory estimates and the available memory (see MemoryEstimate.hpp).
 #include "sph/core/MemoryEstimate.hpp"
+#include "sph/io/ParallelIO.hpp"
 
 #include "sph/case/Case.hpp"
 #include "sph/core/Dictionary.hpp"
@@ -167,11 +168,29 @@ Real vtpParticleCount(const std::filesystem::path& file)
 bool checkRunMemory(Case& c, const std::string& application, const std::string& startDir, int dimension,
                     PairDataOptions options, std::optional<Real> available)
 {
-    const std::string fluid = startDir + "/fluid.vtp", wall = startDir + "/wall.vtp";
-    const Real nFluid = c.has(fluid) ? vtpParticleCount(c.path(fluid)) : -1;
+    // A parallel run's output: the pieces' counts summed.
+    auto count = [&](const std::filesystem::path& file) -> Real {
+        if (file.extension() != ".pvtp") return vtpParticleCount(file);
+        Real n = 0;
+        try {
+            for (const auto& piece : pvtpPieces(file)) {
+                const Real k = vtpParticleCount(piece);
+                if (k < 0) return -1;
+                n += k;
+            }
+        } catch (const Error&) {
+            return -1; // readPvtp says what is wrong
+        }
+        return n;
+    };
+    const std::filesystem::path fluidFile = stateFile(c.path(startDir), "fluid");
+    const std::filesystem::path wallFile = stateFile(c.path(startDir), "wall");
+    const std::string fluid = startDir + "/" + fluidFile.filename().string();
+    const std::string wall = startDir + "/" + wallFile.filename().string();
+    const Real nFluid = c.has(fluid) ? count(fluidFile) : -1;
     if (nFluid < 0) return false; // readVtp says what is wrong with the file
     const bool walls = c.has(wall);
-    const Real nWall = walls ? std::max<Real>(0, vtpParticleCount(c.path(wall))) : 0;
+    const Real nWall = walls ? std::max<Real>(0, count(wallFile)) : 0;
     MemoryNeed need;
     need.application = application;
     need.origin = fluid + (walls ? " and " + wall : "");

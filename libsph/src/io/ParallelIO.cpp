@@ -178,4 +178,23 @@ SPH_PARALLEL_IO(2)
 SPH_PARALLEL_IO(3)
 #undef SPH_PARALLEL_IO
 
+fs::path stateFile(const fs::path& dir, const std::string& set)
+{
+    const fs::path vtp = dir / (set + ".vtp"), pvtp = dir / (set + ".pvtp");
+    std::error_code e1, e2;
+    const bool hasVtp = fs::exists(vtp, e1), hasPvtp = fs::exists(pvtp, e2);
+    if (hasPvtp && (!hasVtp || fs::last_write_time(pvtp, e1) > fs::last_write_time(vtp, e2))) return pvtp;
+    return vtp;
+}
+
+template <int Dim>
+Real readState(const fs::path& file, ParticleSet<Dim>& set)
+{
+    return file.extension() == ".pvtp" ? readPvtp(file, set) : readVtp(file, set);
+}
+
+template SPH_EXPORT Real readState<1>(const fs::path&, ParticleSet<1>&);
+template SPH_EXPORT Real readState<2>(const fs::path&, ParticleSet<2>&);
+template SPH_EXPORT Real readState<3>(const fs::path&, ParticleSet<3>&);
+
 } // namespace sph

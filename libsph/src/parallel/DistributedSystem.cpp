@@ -309,6 +309,15 @@ FluidSystem<Dim> DistributedSystem<Dim>::gathered() const
 }
 
 template <int Dim>
+FluidSystem<Dim> DistributedSystem<Dim>::owned() const
+{
+    FluidSystem<Dim> mine = s_;
+    keepOwned(mine.fluid, comm_.rank());
+    keepOwned(mine.wall, comm_.rank());
+    return mine;
+}
+
+template <int Dim>
 FluidSystem<Dim> DistributedSystem<Dim>::gathered(const std::vector<std::string>& fields) const
 {
     const std::vector<std::string> names = masterNames(fields, comm_);

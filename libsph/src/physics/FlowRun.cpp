@@ -8,6 +8,7 @@
 #include "sph/core/MemoryEstimate.hpp"
 #include "sph/core/ThreadAdapter.hpp"
 #include "sph/functionObjects/FunctionObject.hpp"
+#include "sph/io/ParallelIO.hpp"
 #include "sph/io/ParticleIO.hpp"
 #include "sph/io/PvdSeries.hpp"
 #include "sph/parallel/Communicator.hpp"
@@ -19,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -216,15 +218,18 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     s.gravity = readGravity<Dim>(c);
 
     // Initial state: the start time directory, or the latest one for a restart.
-    const std::string startDir = time.startDirectory(c, "fluid.vtp");
+    // (A parallel run writes fluid.pvtp and its pieces instead of fluid.vtp.)
+    const std::string startDir = time.startDirectory(c, std::vector<std::string>{"fluid.vtp", "fluid.pvtp"});
     // Before reading: stop if it cannot fit (MemoryEstimate.hpp), and whether pairData auto
     // recomputes.
     const bool recompute = checkRunMemory(c, application, startDir, Dim,
                                           WcsphSolver<Dim>::pairDataOptions(c, bool(surfaceForce)));
-    s.time = readVtp(c.path(startDir + "/fluid.vtp"), s.fluid);
-    if (c.has(startDir + "/wall.vtp")) readVtp(c.path(startDir + "/wall.vtp"), s.wall);
+    const std::filesystem::path fluidFile = stateFile(c.path(startDir), "fluid");
+    const std::filesystem::path wallFile = stateFile(c.path(startDir), "wall");
+    s.time = readState(fluidFile, s.fluid);
+    if (std::filesystem::exists(wallFile)) readState(wallFile, s.wall);
     const bool restart = time.restartRequested() && std::abs(s.time - time.startTime()) > 1e-12;
-    if (s.fluid.size() == 0) throw Error(startDir + "/fluid.vtp holds no particles");
+    if (s.fluid.size() == 0) throw Error(startDir + "/" + fluidFile.filename().string() + " holds no particles");
 
     WcsphSolver<Dim> solver(c, s);
     solver.setAutoRecompute(recompute);
@@ -248,14 +253,15 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         solver.setKeepOrder(true); // the halo's layout (owned, then halo) is the distributed system's
     }
     solver.initialise(restart && s.fluid.hasVector("acceleration") && s.fluid.hasScalar("densityRate"));
-    // What the function objects and the output read: the whole system, on the master (in a
-    // parallel run, gathered there after every step: gather(), collective).
+    // What the function objects read: the whole system, on the master (in a parallel run,
+    // gathered there after the steps at which one is due, collective; the output is written in
+    // pieces instead).
     FluidSystem<Dim> all;
     auto gather = [&] {
         if (distributed) all = distributed->gathered();
     };
-    // After a step that is not an output, the function objects that are due get only the fields
-    // they read (all of them, if one reads every field), gathered without sorting.
+    // After a step, the function objects that are due get only the fields they read (all of
+    // them, if one reads every field), gathered without sorting.
     std::vector<std::string> foFields;
     bool foReadEvery = false;
     auto whole = [&]() -> FluidSystem<Dim>& { return distributed ? all : s; };
@@ -283,12 +289,12 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         foFields.assign(fields.begin(), fields.end());
     }
     // Gathers for the function objects if one is due (collective); whether they are to run.
-    auto gatherForFunctions = [&](bool output) {
+    auto gatherForFunctions = [&] {
         if (!distributed) return true;
         bool due = false;
         for (auto& fo : functions) due = due || fo->isDue(s.step, s.time);
-        if (!output && comm.max(Real(due)) == 0) return false;
-        if (output || foReadEvery) all = distributed->gathered();
+        if (comm.max(Real(due)) == 0) return false;
+        if (foReadEvery) all = distributed->gathered();
         else all = distributed->gathered(foFields);
         return true;
     };
@@ -310,16 +316,27 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     }
     // Walls first: fluid.vtp is what makes a time directory a restart point (startFrom
     // latestTime looks for it), so a run killed between the two files never leaves a directory
-    // that would restart without its walls.
+    // that would restart without its walls. A parallel run writes each process's owned particles
+    // as a piece and the master the .pvtp that lists them (sph/io/ParallelIO.hpp, collective);
+    // the other kind's file of the same set in that directory goes (a stale one would be read).
     auto writeState = [&](FluidSystem<Dim>& w) {
-        if (!comm.master()) return;
         const std::string name = time.timeName(w.time);
-        if (w.wall.size() > 0) {
-            writeVtp(c.path(name + "/wall.vtp"), w.wall, w.time);
-            wallPvd.add(w.time, name + "/wall.vtp");
-        }
-        writeVtp(c.path(name + "/fluid.vtp"), w.fluid, w.time);
-        fluidPvd.add(w.time, name + "/fluid.vtp");
+        const std::string kind = distributed ? ".pvtp" : ".vtp", other = distributed ? ".vtp" : ".pvtp";
+        auto write = [&](const std::string& set, ParticleSet<Dim>& p, PvdSeries& pvd) {
+            if (distributed) writePvtp(c.path(name), set, p, w.time, comm);
+            else writeVtp(c.path(name + "/" + set + ".vtp"), p, w.time);
+            if (!comm.master()) return;
+            std::error_code ignored;
+            std::filesystem::remove(c.path(name + "/" + set + other), ignored);
+            pvd.add(w.time, name + "/" + set + kind);
+        };
+        if (comm.sum((long long)w.wall.size()) > 0) write("wall", w.wall, wallPvd);
+        write("fluid", w.fluid, fluidPvd);
+    };
+    // What a parallel run writes: each process's own particles.
+    auto pieces = [&]() -> FluidSystem<Dim>& {
+        if (distributed) all = distributed->owned();
+        return whole();
     };
 
     std::vector<long long> counts{(long long)s.fluid.size(), (long long)s.wall.size()};
@@ -377,7 +394,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         const Real dtStable = rep.dt;
         rep.dt = time.clip(s.time, rep.dt, target, landed);
         if (dtStable < solver.settings().minDeltaT) {
-            writeState(whole());
+            writeState(pieces());
             std::ostringstream ss;
             ss << "Stability guard at time " << s.time << ": time step " << dtStable << " (" << rep.limit
                << " limit) below minDeltaT " << solver.settings().minDeltaT
@@ -398,15 +415,14 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
             const Real failed = s.time;
             s.fluid = std::move(lastGood);
             s.time = lastGoodTime;
-            gather();
-            writeState(whole());
+            writeState(pieces());
             std::ostringstream ss;
             ss << "Stability guard in the step from time " << lastGoodTime << " to " << failed << ": " << *bad
                << ". The last good state (time " << lastGoodTime << ") is in " << time.timeName(lastGoodTime)
                << "/ and " << fluidPvd.path().filename().string();
             throw Error(ss.str());
         }
-        if (gatherForFunctions(landed)) {
+        if (gatherForFunctions()) {
             for (auto& fo : functions) fo->execute(whole());
         }
         if (threads.enabled()) {
@@ -415,7 +431,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
             if (!changed.empty()) std::printf("%s\n", changed.c_str());
         }
         if (landed) {
-            writeState(whole()); // an output time, or the end time (gathered above)
+            writeState(pieces()); // an output time, or the end time
             for (auto& fo : functions) fo->flush(); // a restart from here finds every row before it
             solver.requestNeighbourRebuild(); // a restart from here searches afresh too
         }

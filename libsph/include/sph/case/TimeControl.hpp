@@ -12,6 +12,7 @@
 #include "sph/core/Types.hpp"
 
 #include <string>
+#include <vector>
 
 namespace sph {
 
@@ -28,6 +29,9 @@ public:
     // The time directory to start from: startTime's, or the latest one holding `setFile`
     // (e.g. "fluid.vtp") when startFrom is latestTime. Throws if there is none.
     std::string startDirectory(Case& c, const std::string& setFile) const;
+    // The same for a set written as any of `setFiles` (fluid.vtp, or a parallel run's
+    // fluid.pvtp).
+    std::string startDirectory(Case& c, const std::vector<std::string>& setFiles) const;
 
     // Write index of time t (the largest k with writeTime(k) <= t, within rounding).
     Index writeIndex(Real t) const;

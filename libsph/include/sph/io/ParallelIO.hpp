@@ -32,4 +32,11 @@ SPH_EXPORT std::vector<std::filesystem::path> pvtpPieces(const std::filesystem::
 template <int Dim>
 SPH_EXPORT Real readPvtp(const std::filesystem::path& pvtp, ParticleSet<Dim>& set);
 
+// A set's file in a time directory: <dir>/<set>.pvtp (a parallel run's pieces) or <dir>/<set>.vtp,
+// whichever exists (the newer if both do); the .vtp path if neither does.
+SPH_EXPORT std::filesystem::path stateFile(const std::filesystem::path& dir, const std::string& set);
+// Reads a .vtp (readVtp) or a .pvtp (readPvtp) by its extension; returns the time.
+template <int Dim>
+SPH_EXPORT Real readState(const std::filesystem::path& file, ParticleSet<Dim>& set);
+
 } // namespace sph

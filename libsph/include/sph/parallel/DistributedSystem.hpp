@@ -85,6 +85,8 @@ public:
     // stableStep(vmax2, amax2).
     void maxima(Real& vmax2, Real& amax2) const;
 
+    // This process's owned particles (not collective): its piece of the output.
+    FluidSystem<Dim> owned() const;
     // Every process's owned particles on the master, ordered by id (collective; an empty
     // system elsewhere): what the function objects and the output read.
     FluidSystem<Dim> gathered() const;
