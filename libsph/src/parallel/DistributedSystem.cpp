@@ -11,9 +11,9 @@
 #include <algorithm>
 #include <set>
 #include <type_traits>
-#include <variant>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 namespace sph {
 
@@ -47,15 +47,33 @@ void updateHalo(ParticleSet<Dim>& set, const HaloExchange<Dim>& halo, const Comm
     std::vector<long long> used;
     parallel::forEachField(set, [&](const std::string&, auto& field) { used.push_back((long long)field.size()); });
     comm.sum(used);
+    // Every field in use in one message round (a record a particle): the fields' values, in
+    // forEachField's order.
+    std::vector<ExchangePlan::Column> columns;
     std::size_t k = 0;
     parallel::forEachField(set, [&](const std::string&, auto& field) {
         if (used[k++] == 0) return;
         // A field the solver made after the rebuild holds zeros for the halo: resize it to owned
-        // entries only, as at a rebuild, so that update appends the owners' values.
+        // entries only, as at a rebuild.
         if (field.size() != halo.owned() && field.size() != halo.owned() + halo.size()) field.resize(halo.owned());
-        halo.update(field);
+        columns.push_back({field.data(), sizeof(field[0])});
+    });
+    if (columns.empty()) return;
+    const std::vector<unsigned char> got = halo.plan().exchangeColumns(columns);
+    std::size_t record = 0;
+    for (const auto& c : columns) record += c.bytes;
+    std::size_t offset = 0;
+    k = 0;
+    parallel::forEachField(set, [&](const std::string&, auto& field) {
+        if (used[k++] == 0) return;
+        const std::size_t n = halo.owned(), bytes = sizeof(field[0]);
+        field.resize(n + halo.size());
+        auto* to = reinterpret_cast<unsigned char*>(field.data() + n);
+        for (std::size_t j = 0; j < halo.size(); ++j) std::memcpy(to + j * bytes, got.data() + j * record + offset, bytes);
+        offset += bytes;
     });
 }
+
 // The master's names on every process (collective).
 std::vector<std::string> masterNames(const std::vector<std::string>& names, const Communicator& comm)
 {
@@ -87,16 +105,41 @@ ParticleSet<Dim> gatherFields(ParticleSet<Dim>& set, const std::set<std::string>
     for (auto& kv : set.scalarFields()) if (set.hasScalar(kv.first)) out.scalar(kv.first);
     for (auto& kv : set.vectorFields()) if (set.hasVector(kv.first)) out.vector(kv.first);
     for (auto& kv : set.integerFields()) if (set.hasInteger(kv.first)) out.integer(kv.first);
-    // The two sets' fields in the same order: collect the source's, then walk the result's.
-    using Field = std::variant<std::vector<Vec<Dim>>*, std::vector<Index>*, std::vector<Real>*, std::vector<int>*>;
-    std::vector<Field> from;
-    parallel::forEachField(set, [&](const std::string&, auto& field) { from.push_back(&field); });
+    // The wanted fields that some process has values of, in one message round: a record a
+    // particle, the fields' values in forEachField's order (zeros where a process lacks them).
+    std::vector<long long> has;
+    parallel::forEachField(set, [&](const std::string& name, auto& field) {
+        has.push_back(fields.count(name) && !field.empty() ? 1 : 0);
+    });
+    comm.sum(has);
+    std::vector<ExchangePlan::Column> columns;
+    std::vector<std::vector<unsigned char>> zeros; // for a field this process lacks (the system untouched)
     std::size_t k = 0;
-    parallel::forEachField(out, [&](const std::string& name, auto& field) {
-        using T = std::decay_t<decltype(field)>;
-        const T& source = *std::get<T*>(from[k++]);
-        if (fields.count(name) && !source.empty()) field = plan.exchange(source);
-        else field.clear();
+    parallel::forEachField(set, [&](const std::string&, auto& field) {
+        if (has[k++] == 0) return;
+        if (field.size() == set.size()) {
+            columns.push_back({field.data(), sizeof(field[0])});
+        } else {
+            zeros.emplace_back(set.size() * sizeof(field[0]), 0); // all-zero bytes: 0 of every type here
+            columns.push_back({zeros.back().data(), sizeof(field[0])});
+        }
+    });
+    std::size_t record = 0;
+    for (const auto& c : columns) record += c.bytes;
+    const std::vector<unsigned char> got = plan.exchangeColumns(columns);
+    const std::size_t n = plan.received();
+    std::size_t offset = 0;
+    k = 0;
+    parallel::forEachField(out, [&](const std::string&, auto& field) {
+        if (has[k++] == 0) {
+            field.clear();
+            return;
+        }
+        const std::size_t bytes = sizeof(field[0]);
+        field.resize(n);
+        auto* to = reinterpret_cast<unsigned char*>(field.data());
+        for (std::size_t j = 0; j < n; ++j) std::memcpy(to + j * bytes, got.data() + j * record + offset, bytes);
+        offset += bytes;
     });
     return out;
 }

@@ -3,6 +3,7 @@
 
 #include "sph/core/Error.hpp"
 
+#include <cstring>
 #include <string>
 
 namespace sph {
@@ -42,6 +43,27 @@ void ExchangePlan::checkField(std::size_t n) const
         throw Error("ExchangePlan: a field of " + std::to_string(n) + " entries, but the plan was made for "
                     + std::to_string(localSize_) + " particles");
     }
+}
+
+std::vector<unsigned char> ExchangePlan::exchangeColumns(const std::vector<Column>& columns) const
+{
+    std::size_t record = 0;
+    for (const Column& c : columns) record += c.bytes;
+    std::vector<unsigned char> send(sendIndex_.size() * record), recv(received_ * record);
+    std::size_t offset = 0;
+    for (const Column& c : columns) { // column by column: each a streaming gather
+        const auto* from = static_cast<const unsigned char*>(c.data);
+        for (std::size_t k = 0; k < sendIndex_.size(); ++k) {
+            std::memcpy(send.data() + k * record + offset, from + sendIndex_[k] * c.bytes, c.bytes);
+        }
+        offset += c.bytes;
+    }
+    if (record == 0) return recv;
+    std::vector<std::size_t> sc(sendCounts_), rc(recvCounts_);
+    for (std::size_t& c : sc) c *= record;
+    for (std::size_t& c : rc) c *= record;
+    comm_->exchange(send.data(), sc, recv.data(), rc);
+    return recv;
 }
 
 } // namespace sph

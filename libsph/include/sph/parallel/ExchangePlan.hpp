@@ -49,6 +49,16 @@ public:
         return out;
     }
 
+    // Several fields in one message round. Each column is a field's array (data, bytes an
+    // entry; at least localSize() entries); the returned buffer holds the received() records,
+    // in the order exchange() delivers them, each the columns' values one after another
+    // (record bytes = the sum of the columns'). Collective.
+    struct Column {
+        const void* data;
+        std::size_t bytes;
+    };
+    std::vector<unsigned char> exchangeColumns(const std::vector<Column>& columns) const;
+
 private:
     // sph::Error if a field of n entries is shorter than the arrays the lists index.
     void checkField(std::size_t n) const;
