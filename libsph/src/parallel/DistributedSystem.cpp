@@ -66,11 +66,11 @@ void updateHalo(ParticleSet<Dim>& set, const HaloExchange<Dim>& halo, const Comm
     k = 0;
     parallel::forEachField(set, [&](const std::string&, auto& field) {
         if (used[k++] == 0) return;
-        const std::size_t n = halo.owned(), bytes = sizeof(field[0]);
+        using T = std::decay_t<decltype(field[0])>;
+        const std::size_t n = halo.owned();
         field.resize(n + halo.size());
-        auto* to = reinterpret_cast<unsigned char*>(field.data() + n);
-        for (std::size_t j = 0; j < halo.size(); ++j) std::memcpy(to + j * bytes, got.data() + j * record + offset, bytes);
-        offset += bytes;
+        for (std::size_t j = 0; j < halo.size(); ++j) std::memcpy(&field[n + j], got.data() + j * record + offset, sizeof(T));
+        offset += sizeof(T);
     });
 }
 
@@ -135,11 +135,10 @@ ParticleSet<Dim> gatherFields(ParticleSet<Dim>& set, const std::set<std::string>
             field.clear();
             return;
         }
-        const std::size_t bytes = sizeof(field[0]);
+        using T = std::decay_t<decltype(field[0])>;
         field.resize(n);
-        auto* to = reinterpret_cast<unsigned char*>(field.data());
-        for (std::size_t j = 0; j < n; ++j) std::memcpy(to + j * bytes, got.data() + j * record + offset, bytes);
-        offset += bytes;
+        for (std::size_t j = 0; j < n; ++j) std::memcpy(&field[j], got.data() + j * record + offset, sizeof(T));
+        offset += sizeof(T);
     });
     return out;
 }

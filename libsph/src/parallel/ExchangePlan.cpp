@@ -4,6 +4,7 @@
 #include "sph/core/Error.hpp"
 
 #include <cstring>
+#include <type_traits>
 #include <string>
 
 namespace sph {
@@ -53,8 +54,22 @@ std::vector<unsigned char> ExchangePlan::exchangeColumns(const std::vector<Colum
     std::size_t offset = 0;
     for (const Column& c : columns) { // column by column: each a streaming gather
         const auto* from = static_cast<const unsigned char*>(c.data);
-        for (std::size_t k = 0; k < sendIndex_.size(); ++k) {
-            std::memcpy(send.data() + k * record + offset, from + sendIndex_[k] * c.bytes, c.bytes);
+        unsigned char* to = send.data() + offset;
+        // The sizes of the fields (int, double, 2D and 3D vectors) copied as constants, so that
+        // each copy is a move or two, not a call.
+        auto gather = [&](auto size) {
+            constexpr std::size_t b = decltype(size)::value;
+            for (std::size_t k = 0; k < sendIndex_.size(); ++k) std::memcpy(to + k * record, from + sendIndex_[k] * b, b);
+        };
+        switch (c.bytes) {
+        case 4: gather(std::integral_constant<std::size_t, 4>{}); break;
+        case 8: gather(std::integral_constant<std::size_t, 8>{}); break;
+        case 16: gather(std::integral_constant<std::size_t, 16>{}); break;
+        case 24: gather(std::integral_constant<std::size_t, 24>{}); break;
+        default:
+            for (std::size_t k = 0; k < sendIndex_.size(); ++k) {
+                std::memcpy(to + k * record, from + sendIndex_[k] * c.bytes, c.bytes);
+            }
         }
         offset += c.bytes;
     }
