@@ -5,7 +5,8 @@ if(NOT MPIEXEC_EXECUTABLE)
     return()
 endif()
 add_executable(sphMpiTests testMpiMain.cpp testMpiDecomposition.cpp testMpiParallelIO.cpp
-                           testMpiHalo.cpp testMpiMigration.cpp testMpiDistributedStep.cpp)
+                           testMpiHalo.cpp testMpiMigration.cpp testMpiDistributedStep.cpp
+                           testMpiRunOutput.cpp)
 target_link_libraries(sphMpiTests PRIVATE sph::sph GTest::gtest
                       VTK::CommonCore VTK::CommonDataModel VTK::IOXML VTK::IOXMLParser)
 foreach(np 2 3)

@@ -203,8 +203,8 @@ std::string haloReport(const DistributedSystem<Dim>& d)
 {
     std::ostringstream ss;
     ss.precision(3);
-    ss << ", " << d.rebuilds() << " halo rebuilds; work max/mean " << d.imbalance() << " at the last, rebalanced "
-       << d.rebalances() << " times";
+    ss << ", " << d.rebuilds() << " halo rebuilds";
+    if (d.imbalance() > 0) ss << "; work max/mean " << d.imbalance() << " at the last, rebalanced " << d.rebalances() << " times";
     return ss.str();
 }
 
