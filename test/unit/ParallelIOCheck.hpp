@@ -31,6 +31,11 @@ ParticleSet<Dim> randomSet(std::size_t n, int piece)
     std::uniform_real_distribution<Real> u(-1, 1);
     ParticleSet<Dim> s;
     s.resize(n);
+    // The named fields exist in an empty set too, as a solver's do: an empty piece then has
+    // every array (with no tuples), which VTK's parallel reader expects.
+    s.scalar("kernelSum");
+    s.vector("acceleration");
+    s.integer("fallbackLevel");
     for (std::size_t i = 0; i < n; ++i) {
         for (int d = 0; d < Dim; ++d) {
             s.position[i][d] = u(rng);
