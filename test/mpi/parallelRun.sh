@@ -1,6 +1,6 @@
 #!/bin/bash
 # damBreakFoam -parallel under mpirun (issue #16): the paper's dam break, coarse and short (dx 0.05,
-# to t = 0.3 s), run on one process; on 2 processes restarted at t = 0.2 s (startFrom latestTime)
+# to t = 0.6 s, the issue's surge-front time), run on one process; on 2 processes restarted at t = 0.2 s (startFrom latestTime)
 # on one; on 3 processes (oversubscribed on CI's 2 cores) restarted on 2. Every function-object
 # file must match the one-process run to 1e-9 (relative, row by row: the neighbour sums run in
 # another order), the surge front to 0.1%, and the parallel runs' fluid.pvd must list one file a
@@ -29,13 +29,13 @@ run() { # folder, processes, end time, extra arguments
 for d in one two three; do rm -rf "$work/$d" && cp -r "$work/case" "$work/$d" || exit 1; done
 # Each stops at 0.2 s and restarts (a function object that samples every n steps counts afresh).
 run "$work/one" 1 0.2
-run "$work/one" 1 0.3 -set system/controlDict:startFrom=latestTime
+run "$work/one" 1 0.6 -set system/controlDict:startFrom=latestTime
 run "$work/two" 2 0.2
 grep -q "on 2 processes" "$work/two/log.np2" || fail "the log does not say 'on 2 processes'"
-run "$work/two" 1 0.3 -set system/controlDict:startFrom=latestTime
+run "$work/two" 1 0.6 -set system/controlDict:startFrom=latestTime
 grep -q "restart from time 0.2" "$work/two/log.np1" || { head -n 12 "$work/two/log.np1"; fail "no restart from 0.2"; }
 run "$work/three" 3 0.2
-run "$work/three" 2 0.3 -set system/controlDict:startFrom=latestTime
+run "$work/three" 2 0.6 -set system/controlDict:startFrom=latestTime
 grep -q "restart from time 0.2" "$work/three/log.np2" || { head -n 12 "$work/three/log.np2"; fail "no restart from 0.2 on 2"; }
 for parallel in two three; do
 python3 - "$work/one" "$work/$parallel" <<'PY' || exit 1
@@ -69,9 +69,9 @@ import xml.etree.ElementTree as ET
 parallel, one = sys.argv[1:]
 sets = ET.parse(os.path.join(parallel, "fluid.pvd")).getroot().findall(".//DataSet")
 times = [float(d.get("timestep")) for d in sets]
-assert len(times) == 7 and abs(times[-1] - 0.3) < 1e-9, "times in the parallel fluid.pvd: %s" % times
+assert len(times) == 13 and abs(times[-1] - 0.6) < 1e-9, "times in the parallel fluid.pvd: %s" % times
 points = lambda path: int(re.search(rb'NumberOfPoints="(\d+)"', open(path, "rb").read(4096)).group(1))
-n = points(os.path.join(one, "0.3", "fluid.vtp"))
+n = points(os.path.join(one, "0.6", "fluid.vtp"))
 kinds = set()
 for d in sets:
     f = os.path.join(parallel, d.get("file"))
