@@ -37,6 +37,34 @@ void keepOwned(ParticleSet<Dim>& set, int rank)
     if (kept.size() != set.size()) set.permute(kept);
 }
 
+// The bytes of a record of ExchangePlan::exchangeColumns.
+std::size_t recordBytes(const std::vector<ExchangePlan::Column>& columns)
+{
+    std::size_t record = 0;
+    for (const auto& c : columns) record += c.bytes;
+    return record;
+}
+
+// The fields of `set` whose flag in `use` (forEachField's order) is set, from `count` received
+// records of exchangeColumns: each such field is resized to first + count and gets the records'
+// values from entry `first` on. The others are left alone, or emptied if clearUnused.
+template <int Dim>
+void unpackRecords(ParticleSet<Dim>& set, const std::vector<long long>& use, const std::vector<unsigned char>& got,
+                   std::size_t record, std::size_t first, std::size_t count, bool clearUnused)
+{
+    std::size_t offset = 0, k = 0;
+    parallel::forEachField(set, [&](const std::string&, auto& field) {
+        if (use[k++] == 0) {
+            if (clearUnused) field.clear();
+            return;
+        }
+        using T = std::decay_t<decltype(field[0])>;
+        field.resize(first + count);
+        for (std::size_t j = 0; j < count; ++j) std::memcpy(static_cast<void*>(&field[first + j]), got.data() + j * record + offset, sizeof(T));
+        offset += sizeof(T);
+    });
+}
+
 // Appends the halo's copies of every field of `set` (whose fields hold its owned particles), or
 // refreshes them (fields of owned + halo entries). Collective: a field is exchanged if it is in
 // use on some process (a built-in field may be empty everywhere), so that every process makes
@@ -60,18 +88,7 @@ void updateHalo(ParticleSet<Dim>& set, const HaloExchange<Dim>& halo, const Comm
     });
     if (columns.empty()) return;
     const std::vector<unsigned char> got = halo.plan().exchangeColumns(columns);
-    std::size_t record = 0;
-    for (const auto& c : columns) record += c.bytes;
-    std::size_t offset = 0;
-    k = 0;
-    parallel::forEachField(set, [&](const std::string&, auto& field) {
-        if (used[k++] == 0) return;
-        using T = std::decay_t<decltype(field[0])>;
-        const std::size_t n = halo.owned();
-        field.resize(n + halo.size());
-        for (std::size_t j = 0; j < halo.size(); ++j) std::memcpy(&field[n + j], got.data() + j * record + offset, sizeof(T));
-        offset += sizeof(T);
-    });
+    unpackRecords(set, used, got, recordBytes(columns), halo.owned(), halo.size(), false);
 }
 
 // The master's names on every process (collective).
@@ -124,22 +141,8 @@ ParticleSet<Dim> gatherFields(ParticleSet<Dim>& set, const std::set<std::string>
             columns.push_back({zeros.back().data(), sizeof(field[0])});
         }
     });
-    std::size_t record = 0;
-    for (const auto& c : columns) record += c.bytes;
     const std::vector<unsigned char> got = plan.exchangeColumns(columns);
-    const std::size_t n = plan.received();
-    std::size_t offset = 0;
-    k = 0;
-    parallel::forEachField(out, [&](const std::string&, auto& field) {
-        if (has[k++] == 0) {
-            field.clear();
-            return;
-        }
-        using T = std::decay_t<decltype(field[0])>;
-        field.resize(n);
-        for (std::size_t j = 0; j < n; ++j) std::memcpy(&field[j], got.data() + j * record + offset, sizeof(T));
-        offset += sizeof(T);
-    });
+    unpackRecords(out, has, got, recordBytes(columns), 0, plan.received(), true);
     return out;
 }
 
@@ -269,7 +272,6 @@ void DistributedSystem<Dim>::balance()
     for (std::size_t i = 0; i < fc.size(); ++i) mine += Real(fluidWeight) * fc[i];
     for (Real x : wc) mine += x;
     const std::vector<std::array<Real, 2>> all = comm_.allGather(std::array<Real, 2>{work_, mine});
-    const bool measured = work_ > 0;
     work_ = 0.0;
     Real busiest = 0.0, total = 0.0, weight = 0.0;
     for (const auto& a : all) {
@@ -277,7 +279,7 @@ void DistributedSystem<Dim>::balance()
         total += a[0];
         weight += a[1];
     }
-    if (!(total > 0) || !(weight > 0) || comm_.max(Real(measured)) == 0) return; // nothing measured yet
+    if (!(total > 0) || !(weight > 0)) return; // nothing measured yet
     imbalance_ = busiest * Real(all.size()) / total;
     if (imbalance_ <= maxImbalance_) return;
     const auto& me = all[std::size_t(comm_.rank())];
@@ -338,9 +340,8 @@ void DistributedSystem<Dim>::addHalo()
 template <int Dim>
 FluidSystem<Dim> DistributedSystem<Dim>::gathered() const
 {
-    FluidSystem<Dim> all = s_;
+    FluidSystem<Dim> all = owned();
     for (ParticleSet<Dim>* set : {&all.fluid, &all.wall}) {
-        keepOwned(*set, comm_.rank());
         migrate(*set, std::vector<int>(set->size(), 0), comm_);
         std::vector<std::size_t> order(set->size());
         for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -360,13 +361,18 @@ FluidSystem<Dim> DistributedSystem<Dim>::owned() const
 }
 
 template <int Dim>
-FluidSystem<Dim> DistributedSystem<Dim>::gathered(const std::vector<std::string>& fields) const
+void DistributedSystem<Dim>::selectGatheredFields(const std::vector<std::string>& fields)
 {
     const std::vector<std::string> names = masterNames(fields, comm_);
-    const std::set<std::string> wanted(names.begin(), names.end());
+    selected_ = std::set<std::string>(names.begin(), names.end());
+}
+
+template <int Dim>
+FluidSystem<Dim> DistributedSystem<Dim>::gatheredSelected() const
+{
     FluidSystem<Dim> all;
-    all.fluid = gatherFields(s_.fluid, wanted, comm_);
-    all.wall = gatherFields(s_.wall, wanted, comm_);
+    all.fluid = gatherFields(s_.fluid, selected_, comm_);
+    all.wall = gatherFields(s_.wall, selected_, comm_);
     all.time = s_.time;
     all.step = s_.step;
     all.dt = s_.dt;

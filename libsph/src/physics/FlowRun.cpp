@@ -254,15 +254,10 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     }
     solver.initialise(restart && s.fluid.hasVector("acceleration") && s.fluid.hasScalar("densityRate"));
     // What the function objects read: the whole system, on the master (in a parallel run,
-    // gathered there after the steps at which one is due, collective; the output is written in
-    // pieces instead).
+    // gathered there at the steps at which one is due, collective; the output is written in
+    // pieces instead). Only the fields they read are gathered (all of them, sorted, if one reads
+    // every field), without sorting.
     FluidSystem<Dim> all;
-    auto gather = [&] {
-        if (distributed) all = distributed->gathered();
-    };
-    // After a step, the function objects that are due get only the fields they read (all of
-    // them, if one reads every field), gathered without sorting.
-    std::vector<std::string> foFields;
     bool foReadEvery = false;
     auto whole = [&]() -> FluidSystem<Dim>& { return distributed ? all : s; };
 
@@ -286,7 +281,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
             fields.insert(r.extra.begin(), r.extra.end());
         }
         foReadEvery = comm.max(Real(foReadEvery)) > 0;
-        foFields.assign(fields.begin(), fields.end());
+        distributed->selectGatheredFields(std::vector<std::string>(fields.begin(), fields.end()));
     }
     // Gathers for the function objects if one is due (collective); whether they are to run.
     auto gatherForFunctions = [&] {
@@ -294,8 +289,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         bool due = false;
         for (auto& fo : functions) due = due || fo->isDue(s.step, s.time);
         if (comm.max(Real(due)) == 0) return false;
-        if (foReadEvery) all = distributed->gathered();
-        else all = distributed->gathered(foFields);
+        all = foReadEvery ? distributed->gathered() : distributed->gatheredSelected();
         return true;
     };
 
@@ -352,12 +346,10 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
               << "  kernel " << c.dict("system/sphSchemes").subDict("kernel").get<std::string>("type")
               << ", correction " << solver.correction().type() << ", c0 " << solver.eos().c0() << " m/s"
               << (restart ? ", restart" : "") << " from time " << startDir << "\n";
-    if (distributed) {
-        const std::string parts = distributed->summary();
-        std::cout << parts;
+    if (distributed) std::cout << distributed->summary(); // collective
+    if (gatherForFunctions()) {
+        for (auto& fo : functions) fo->execute(whole());
     }
-    gather();
-    for (auto& fo : functions) fo->execute(whole());
 
     RunSummary summary;
     const auto start = Clock::now();

@@ -38,6 +38,7 @@
 #include "sph/physics/FluidSystem.hpp"
 
 #include <cstddef>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -90,10 +91,13 @@ public:
     // Every process's owned particles on the master, ordered by id (collective; an empty
     // system elsewhere): what the function objects and the output read.
     FluidSystem<Dim> gathered() const;
-    // The same with the named fields alone (of both sets; the others are empty on the master) and
-    // in the processes' order, not sorted: what the function objects read after a step, at a
-    // fraction of the cost. The names are the master's (collective; ignored elsewhere).
-    FluidSystem<Dim> gathered(const std::vector<std::string>& fields) const;
+    // The fields that gatheredSelected() gathers: the master's names (collective, once; the
+    // names passed elsewhere are ignored).
+    void selectGatheredFields(const std::vector<std::string>& fields);
+    // The same as gathered() with the selected fields alone (of both sets; the others are empty
+    // on the master) and in the processes' order, not sorted: what the function objects read
+    // after a step, at a fraction of the cost.
+    FluidSystem<Dim> gatheredSelected() const;
 
     const Communicator& communicator() const { return comm_; }
 
@@ -117,6 +121,7 @@ private:
     HaloExchange<Dim> fluidHalo_, wallHalo_;
     std::vector<Vec<Dim>> xBuilt_; // the owned fluid's positions at the last rebuild
     std::size_t rebuilds_ = 0;
+    std::set<std::string> selected_; // selectGatheredFields
     Real maxImbalance_;
     double work_ = 0.0;         // seconds of work since the last decomposition
     Real imbalance_ = 0.0;
