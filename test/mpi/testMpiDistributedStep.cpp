@@ -1,6 +1,6 @@
 // Runs under mpirun -np 2 and -np 3: a collapsing water column in a tank, 100 steps of the
-// unchanged solver on each process's owned particles plus their three-support halo
-// (sph/parallel/DistributedSystem.hpp), against the same 100 steps on one process. Every owned
+// unchanged solver on each process's owned particles plus their one-radius halo
+// (sph/parallel/DistributedSystem.hpp; the solver exchanges its per-particle results through it), against the same 100 steps on one process. Every owned
 // fluid particle's position, velocity and density must agree to 1e-9 (relative to the field's
 // scale: the neighbour sums run in another order), every particle must be owned exactly once,
 // and the processes must really share the work (each owns some fluid, the halo is not empty).
@@ -97,15 +97,14 @@ void expectSameAsOneProcess(const std::string& name, const std::string& schemes,
         for (std::size_t i = comm.rank(); i < set->size(); i += std::size_t(comm.size())) mine.push_back(i);
         set->permute(mine);
     }
-    // Three kernel radii: the continuity pass reads a neighbour's new velocity, whose
-    // acceleration read the walls' pressures (and, reverse form, its neighbours' operators),
-    // which read their own neighbours. (Two radii left differences of 6e-9 of max |v|.)
+    // One kernel radius (plus the drift): the solver fills what a pair reads of a halo
+    // particle's neighbours from its owner (SolverHalo.hpp).
     const Real radius = 2.0 * 1.3 * dx;
     const Real h = 1.3 * dx;
-    DistributedSystem<2> distributed(s, 3.0 * radius + 0.5 * dx, DecompositionSettings::Method::Rcb, comm,
-                                     haloSkin * h, radius);
+    DistributedSystem<2> distributed(s, radius + 0.5 * dx, DecompositionSettings::Method::Rcb, comm, haloSkin * h,
+                                     radius);
     WcsphSolver<2> solver(c, s);
-    solver.setKeepOrder(true);
+    solver.setHalo(&distributed);
     solver.initialise(false);
     long long haloSeen = 0;
     for (int k = 0; k < steps; ++k) {

@@ -1,4 +1,4 @@
-// A -parallel run's particles on one process: owned particles and a three-support halo, see
+// A -parallel run's particles on one process: owned particles and a one-radius halo, see
 // sph/parallel/DistributedSystem.hpp.
 #include "sph/parallel/DistributedSystem.hpp"
 
@@ -194,8 +194,29 @@ bool DistributedSystem<Dim>::movedTooFar() const
 template <int Dim>
 void DistributedSystem<Dim>::refreshHalo()
 {
-    updateHalo(s_.fluid, fluidHalo_, comm_);
-    updateHalo(s_.wall, wallHalo_, comm_);
+    auto& f = s_.fluid;
+    std::vector<Real>& rate = f.scalar("densityRate"); // (the solver's field; made here if it is not yet)
+    fill(fluidHalo_, {{f.position.data(), sizeof(Vec<Dim>)},
+                      {f.velocity.data(), sizeof(Vec<Dim>)},
+                      {f.density.data(), sizeof(Real)},
+                      {rate.data(), sizeof(Real)}});
+}
+
+template <int Dim>
+void DistributedSystem<Dim>::fill(const HaloExchange<Dim>& halo, const std::vector<Array>& arrays) const
+{
+    // One record a particle: the arrays' values one after another, written back at each array's
+    // halo entries.
+    std::vector<ExchangePlan::Column> columns;
+    for (const Array& a : arrays) columns.push_back({a.data, a.bytes});
+    const std::vector<unsigned char> got = halo.plan().exchangeColumns(columns);
+    const std::size_t record = recordBytes(columns), owned = halo.owned();
+    std::size_t offset = 0;
+    for (const Array& a : arrays) {
+        unsigned char* out = static_cast<unsigned char*>(a.data) + owned * a.bytes;
+        for (std::size_t j = 0; j < halo.size(); ++j) std::memcpy(out + j * a.bytes, got.data() + j * record + offset, a.bytes);
+        offset += a.bytes;
+    }
 }
 
 template <int Dim>
@@ -203,20 +224,6 @@ void DistributedSystem<Dim>::dropHalo()
 {
     keepOwned(s_.fluid, comm_.rank());
     keepOwned(s_.wall, comm_.rank());
-}
-
-template <int Dim>
-std::size_t DistributedSystem<Dim>::ownedFluid() const
-{
-    const std::vector<int>& owner = s_.fluid.integer("owner");
-    return std::size_t(std::count(owner.begin(), owner.end(), comm_.rank()));
-}
-
-template <int Dim>
-std::size_t DistributedSystem<Dim>::ownedWall() const
-{
-    const std::vector<int>& owner = s_.wall.integer("owner");
-    return std::size_t(std::count(owner.begin(), owner.end(), comm_.rank()));
 }
 
 template <int Dim>

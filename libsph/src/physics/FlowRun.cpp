@@ -180,9 +180,19 @@ Vec<Dim> readGravity(Case& c)
 // What -parallel runs do not do yet (sph/parallel/DistributedSystem.hpp): an error naming the
 // entry, before anything is decomposed.
 template <int Dim>
-void checkParallelSupport(Case& c, const FluidSystem<Dim>& s, bool surfaceTension)
+void checkParallelSupport(Case& c, const FluidSystem<Dim>& s, bool surfaceTension, const WcsphSolver<Dim>& solver)
 {
     const Dictionary& schemes = c.dict("system/sphSchemes");
+    const Correction& correction = solver.correction();
+    if (correction.usesMatrices() && !correction.providesOperators() && solver.needsNeighbourOperators()) {
+        // The conservative forms read each pair's reverse weight from the neighbour's own list.
+        schemes.error("correctedForm",
+                      "correction '" + correction.type() + "' builds per-pair weights, and a conservative "
+                          "correctedForm reads the reverse pair's weight, which a halo particle has not: not "
+                          "yet available in -parallel runs",
+                      "correctedForm nonConservative, or a correction with compact operators (cspm "
+                      "kernelGradientCorrection fpm kgf)");
+    }
     if (const Dictionary* d = schemes.findSubDict("shifting")) {
         if (d->getOrDefault<std::string>("type", "none") != "none") {
             d->error("type", "particle shifting is not yet available in -parallel runs",
@@ -242,15 +252,15 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     std::unique_ptr<DistributedSystem<Dim>> distributed;
     if (comm.size() > 1) {
         const DecompositionSettings d = readDecomposition(c, comm.size());
-        checkParallelSupport(c, s, bool(surface));
+        checkParallelSupport(c, s, bool(surface), solver);
         if (!comm.master()) {
             s.fluid.resize(0);
             s.wall.resize(0);
         }
         const Real radius = solver.kernel().support() * solver.h();
-        distributed = std::make_unique<DistributedSystem<Dim>>(s, 3.0 * radius + 0.5 * s.dx, d.method, comm,
+        distributed = std::make_unique<DistributedSystem<Dim>>(s, radius + 0.5 * s.dx, d.method, comm,
                                                                d.haloSkin * solver.h(), radius, d.maxImbalance);
-        solver.setKeepOrder(true); // the halo's layout (owned, then halo) is the distributed system's
+        solver.setHalo(distributed.get()); // its layout (owned, then halo) is the distributed system's
     }
     solver.initialise(restart && s.fluid.hasVector("acceleration") && s.fluid.hasScalar("densityRate"));
     // What the function objects read: the whole system, on the master (in a parallel run,

@@ -264,6 +264,40 @@ void WcsphSolver<Dim>::setSurfaceForce(SurfaceForce<Dim>* f)
 }
 
 template <int Dim>
+void WcsphSolver<Dim>::setHalo(const SolverHalo* halo)
+{
+    if (halo) {
+        const bool perPairWeights = correction_->usesMatrices() && !correction_->providesOperators();
+        if (perPairWeights && needsNeighbourOperators()) {
+            throw Error("-parallel: correction '" + correction_->type() + "' builds per-pair weights, and the "
+                        "conservative correctedForm reads each pair's reverse weight, from the neighbour's "
+                        "list, which a halo particle does not have");
+        }
+        if (shiftingActive()) throw Error("-parallel: particle shifting is not yet available");
+        if (surface_) throw Error("-parallel: surface tension is not yet available");
+        keepOrder_ = true;
+    }
+    halo_ = halo;
+}
+
+template <int Dim>
+bool WcsphSolver<Dim>::needsNeighbourOperators() const
+{
+    // The conservative pressure forces read b_ji, the reverse form's divergence too.
+    const bool matrices = correction_->usesMatrices();
+    return matrices && ((settings_.correctPressureGradient && settings_.form != WcsphSettings::Form::NonConservative)
+                        || (settings_.correctDivergence && settings_.form == WcsphSettings::Form::Reverse));
+}
+
+template <int Dim>
+bool WcsphSolver<Dim>::usesWallSlip() const
+{
+    // The walls' tangential fluid velocity: for the corrected divergence and the Riemann viscosity.
+    const bool riemannWalls = settings_.viscosity == WcsphSettings::Viscosity::Riemann && settings_.alphaWalls;
+    return (correction_->usesMatrices() && settings_.correctDivergence) || riemannWalls;
+}
+
+template <int Dim>
 PairDataOptions WcsphSolver<Dim>::pairDataOptions(Case& c, bool surfaceTension)
 {
     // What the constructor and canRecompute() will decide, from the case alone (before reading
@@ -413,6 +447,7 @@ void WcsphSolver<Dim>::step(Real dt, StepEndWork* atEnd, StepStartWork* atStart)
         }
     }
     correct();
+    if (halo_) fillHaloOperators();
 
     // With shifting, the state is final only after shift(): the atEnd work follows it.
     StepEndWork* inPass = shiftingActive() ? nullptr : atEnd;
@@ -422,20 +457,20 @@ void WcsphSolver<Dim>::step(Real dt, StepEndWork* atEnd, StepStartWork* atStart)
         if (!surface_) {
             // The kick of the particles just accelerated, on the same block: it writes their
             // velocity and vNew_, which the momentum pass does not read.
-            momentumBalance_.share(nf, [&](std::size_t first, std::size_t count) {
+            momentumBalance_.share(nt_, [&](std::size_t first, std::size_t count) {
                 momentum(first, count);
                 kickPass(first, count, dt);
             });
             finishPasses(half, inPass, vmax2, amax2);
         } else {
-            momentumBalance_.share(nf, [&](std::size_t first, std::size_t count) { momentum(first, count); });
+            momentumBalance_.share(nt_, [&](std::size_t first, std::size_t count) { momentum(first, count); });
         }
     }
     if (surface_) {
         addSurfaceForce();
 #pragma omp parallel if (parallel)
         {
-            kickBalance_.share(nf, [&](std::size_t first, std::size_t count) { kickPass(first, count, dt); });
+            kickBalance_.share(nt_, [&](std::size_t first, std::size_t count) { kickPass(first, count, dt); });
             finishPasses(half, inPass, vmax2, amax2);
         }
     }
@@ -444,7 +479,7 @@ void WcsphSolver<Dim>::step(Real dt, StepEndWork* atEnd, StepStartWork* atStart)
         if (atEnd) {
             atEnd->begin();
 #pragma omp parallel if (parallel)
-            endWorkBalance_.share(nf, [&](std::size_t first, std::size_t count) { atEnd->block(first, count); });
+            endWorkBalance_.share(nt_, [&](std::size_t first, std::size_t count) { atEnd->block(first, count); });
         }
     }
     updateBalances();
@@ -459,7 +494,13 @@ void WcsphSolver<Dim>::finishPasses(Real half, StepEndWork* atEnd, Real& vmax2, 
 {
     // Every thread of step()'s second region, after the kick. The continuity pass reads the
     // neighbours' new velocities: a barrier, which the end of the single construct running the
-    // atEnd work's begin() provides.
+    // atEnd work's begin() provides. A halo's new velocities come from their owners once every
+    // thread has kicked its particles.
+    if (halo_) {
+#pragma omp barrier
+#pragma omp master
+        fillHaloRates(true);
+    }
     if (atEnd) {
 #pragma omp single
         atEnd->begin();
@@ -470,7 +511,7 @@ void WcsphSolver<Dim>::finishPasses(Real half, StepEndWork* atEnd, Real& vmax2, 
     // rates the continuity pass has just computed, on the same block: they write the fluid's
     // fields, which the continuity pass does not read (it reads the source arrays).
     Real v2 = 0.0, a2 = 0.0;
-    continuityBalance_.share(s_.fluid.size(), [&](std::size_t first, std::size_t count) {
+    continuityBalance_.share(nt_, [&](std::size_t first, std::size_t count) {
         continuity(first, count, vNew_.data());
         endPass(first, count, half, v2, a2);
         if (atEnd) atEnd->block(first, count);
@@ -549,11 +590,16 @@ void WcsphSolver<Dim>::evaluateRates()
         preparePasses();
     }
     correct();
+    if (halo_) fillHaloOperators();
 #pragma omp parallel if (parallel)
-    momentumBalance_.share(nf, [&](std::size_t first, std::size_t count) { momentum(first, count); });
+    momentumBalance_.share(nt_, [&](std::size_t first, std::size_t count) { momentum(first, count); });
     if (surface_) addSurfaceForce();
+    if (halo_) fillHaloRates(false); // (the continuity pass reads the velocities of the state)
 #pragma omp parallel if (parallel)
-    continuityBalance_.share(nf, [&](std::size_t first, std::size_t count) { continuity(first, count, v_.data()); });
+    continuityBalance_.share(nt_, [&](std::size_t first, std::size_t count) { continuity(first, count, v_.data()); });
+    // The first step's drift moves the halo with its owners' density rates (later ones come with
+    // the caller's refresh of the halo).
+    if (halo_) halo_->fillFluid({{densityRate_->data(), sizeof(Real)}});
     updateBalances();
     fluidPressures();
 }
@@ -567,6 +613,8 @@ void WcsphSolver<Dim>::lookUpFields()
     densityRate_ = &f.scalar("densityRate");
     kernelSum_ = &f.scalar("kernelSum");
     neighbourCount_ = &f.integer("neighbours");
+    nt_ = halo_ ? halo_->ownedFluid() : f.size();
+    ntw_ = halo_ ? halo_->ownedWall() : s_.wall.size();
 }
 
 template <int Dim>
@@ -595,8 +643,7 @@ void WcsphSolver<Dim>::beginPrepare()
     v_.resize(n);
     vNew_.resize(n);
     // The corrected divergence reads the walls' tangential fluid velocity (wallSource).
-    const bool riemannWalls = settings_.viscosity == WcsphSettings::Viscosity::Riemann && settings_.alphaWalls;
-    if (nw > 0 && ((correction_->usesMatrices() && settings_.correctDivergence) || riemannWalls)) wallSlip_.resize(nw);
+    if (usesWallSlip()) wallSlip_.resize(nw);
     else wallSlip_.clear();
     corrected_ = correction_->usesMatrices()
                  && (settings_.correctDivergence || settings_.correctDensityGradient || settings_.correctPressureGradient);
@@ -612,9 +659,9 @@ void WcsphSolver<Dim>::beginPrepare()
     recompute_ = recompute;
     pairs_.momentsOnly = recompute_;
     if (!recompute_) {
-        fluidList_.offsets.resize(nf + 1);
+        fluidList_.offsets.resize(nt_ + 1);
         fluidList_.offsets[0] = 0;
-        pairs_.x.resize(nf);
+        pairs_.x.resize(nt_);
     }
 }
 
@@ -631,14 +678,23 @@ void WcsphSolver<Dim>::preparePasses()
     if (recompute_) {
         // No pair list to size: each target's pairs come from the Verlet list in every pass.
 #pragma omp barrier // the walls' sources for the fill's volumes
+        // (A halo's walls from their owners, on the master thread: the single's barrier follows.)
+        if (halo_) {
+#pragma omp master
+            fillHaloWalls();
+        }
 #pragma omp single
         sizePairs();
-        fillBalance_.share(s_.fluid.size(), [&](std::size_t first, std::size_t count) { fillTargets(first, count); });
+        fillBalance_.share(nt_, [&](std::size_t first, std::size_t count) { fillTargets(first, count); });
         return;
     }
     // (No barrier: the count reads only the positions.)
-    countBalance_.share(s_.fluid.size(), [&](std::size_t first, std::size_t count) { countPairsPass(first, count); });
+    countBalance_.share(nt_, [&](std::size_t first, std::size_t count) { countPairsPass(first, count); });
 #pragma omp barrier // every target's count, and the walls' sources for the fill's volumes
+    if (halo_) {
+#pragma omp master
+        fillHaloWalls();
+    }
 #pragma omp single
     sizePairs();
     fillBalance_.share(pairBlocks(fluidList_.offsets),
@@ -746,9 +802,14 @@ void WcsphSolver<Dim>::rebuildNeighbours()
         else x_[k] = w.position[k - nf];
     }
     grid_.build(x_, reach, s_.periodic);
-    findNeighbours(grid_, x_, f.position, reach, verletFluid_);
+    // Targets: the owned particles (a halo's are sources only).
+    auto owned = [](const std::vector<Vec<Dim>>& x, std::size_t n) {
+        return std::vector<Vec<Dim>>(x.begin(), x.begin() + std::ptrdiff_t(n));
+    };
+    findNeighbours(grid_, x_, nt_ == nf ? f.position : owned(f.position, nt_), reach, verletFluid_);
     // The walls' fluid sources only (the fluid comes first in the source arrays).
-    if (nw > 0) findNeighbours(grid_, x_, w.position, reach, wallList_, nf);
+    if (ntw_ > 0) findNeighbours(grid_, x_, ntw_ == nw ? w.position : owned(w.position, ntw_), reach, wallList_, nf);
+    else wallList_ = NeighbourList{};
     rebuild_ = false;
     ++rebuilds_;
 }
@@ -876,6 +937,16 @@ inline void WcsphSolver<Dim>::wallSource(std::size_t iw, const Vec<Dim>& g, cons
         const Vec<Dim> n = len > 0 ? Vec<Dim>(-sumRhoX / len) : Vec<Dim>::Zero();
         wallSlip_[iw] = mean - mean.dot(n) * n;
     }
+    wallSourceArrays(nf, iw);
+}
+
+// The source arrays' entries of wall particle iw (after the fluid's nf) from its pressure and
+// density.
+template <int Dim>
+inline void WcsphSolver<Dim>::wallSourceArrays(std::size_t nf, std::size_t iw)
+{
+    const auto& w = s_.wall;
+    const Real pw = w.pressure[iw], rw = w.density[iw];
     rho_[nf + iw] = rw;
     p_[nf + iw] = pw;
     m_[nf + iw] = w.mass[iw];
@@ -883,6 +954,48 @@ inline void WcsphSolver<Dim>::wallSource(std::size_t iw, const Vec<Dim>& g, cons
     pOverRho2_[nf + iw] = pw / (rw * rw);
     v_[nf + iw] = Vec<Dim>::Zero(); // walls are fixed: continuity sees their true velocity
     vNew_[nf + iw] = Vec<Dim>::Zero();
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::fillHaloWalls()
+{
+    // The owners' wall pressures, densities and no-slip velocities (and the tangential
+    // velocities where they are read); the halo walls' source entries follow as wallSource
+    // makes them. Walls are never targets here, so a process without walls exchanges too.
+    auto& w = s_.wall;
+    std::vector<SolverHalo::Array> arrays{{w.pressure.data(), sizeof(Real)},
+                                          {w.density.data(), sizeof(Real)},
+                                          {w.velocity.data(), sizeof(Vec<Dim>)}};
+    if (usesWallSlip()) arrays.push_back({wallSlip_.data(), sizeof(Vec<Dim>)});
+    halo_->fillWall(arrays);
+    const std::size_t nf = s_.fluid.size();
+    for (std::size_t iw = ntw_; iw < w.size(); ++iw) wallSourceArrays(nf, iw);
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::fillHaloOperators()
+{
+    // The operators of the halo's particles where a pair reads b_ji (they are built for targets
+    // only), and the viscosity's scales. The decision rests on the settings alone: the same on
+    // every process.
+    std::vector<SolverHalo::Array> arrays;
+    if (corrected_ && needsNeighbourOperators()) {
+        ops_.G.resize(s_.fluid.size());
+        arrays.push_back({ops_.G.data(), sizeof(typename GradientOperators<Dim>::Matrix)});
+    }
+    if (viscosityRenormalised()) arrays.push_back({viscousScale_.data(), sizeof(Real)});
+    if (!arrays.empty()) halo_->fillFluid(arrays);
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::fillHaloRates(bool kicked)
+{
+    // What the continuity pass reads of a neighbour: its new velocity and delta-SPH's density
+    // gradient.
+    std::vector<SolverHalo::Array> arrays;
+    if (kicked) arrays.push_back({vNew_.data(), sizeof(Vec<Dim>)});
+    if (densityGradientTerm()) arrays.push_back({gradRho_.data(), sizeof(Vec<Dim>)});
+    if (!arrays.empty()) halo_->fillFluid(arrays);
 }
 
 template <int Dim>
@@ -914,17 +1027,17 @@ void WcsphSolver<Dim>::sizePairs()
 {
     // One thread, between the count and the fill: the prefix sum of the counts (serial, in
     // index order) and the sizes of the pair arrays.
-    const std::size_t nf = s_.fluid.size();
+    const std::size_t nf = s_.fluid.size(), nt = nt_;
     if (recompute_) {
         recomputedPairs_ = 0;
     } else {
-        pairs_.h.resize(nf, h_);
+        pairs_.h.resize(nt, h_);
         auto& offsets = fluidList_.offsets;
-        for (std::size_t i = 0; i < nf; ++i) offsets[i + 1] += offsets[i];
-        const std::size_t np = std::size_t(offsets[nf]);
+        for (std::size_t i = 0; i < nt; ++i) offsets[i + 1] += offsets[i];
+        const std::size_t np = std::size_t(offsets[nt]);
         fluidList_.neighbours.resize(np);
         pairs_.list = &fluidList_;
-        pairs_.self.resize(nf);
+        pairs_.self.resize(nt);
         pairs_.dx.resize(np);
         pairs_.W.resize(np);
         pairs_.V.resize(np);
@@ -932,12 +1045,12 @@ void WcsphSolver<Dim>::sizePairs()
     }
     // The moment sums for a matrix correction, and for shifting's free-surface test (stored);
     // recomputing, the fill builds the operators from each block's sums.
-    if (!recompute_ && (corrected_ || shiftingActive())) pairs_.moments.resize(nf);
+    if (!recompute_ && (corrected_ || shiftingActive())) pairs_.moments.resize(nt);
     else pairs_.moments.clear();
-    if (recompute_ && corrected_) ops_.resize(nf);
-    if (needsIndicators()) indicator_.resize(nf);
+    if (recompute_ && corrected_) ops_.resize(nt);
+    if (needsIndicators()) indicator_.resize(nt);
     else indicator_.clear();
-    if (viscosityRenormalised()) viscousScale_.resize(nf);
+    if (viscosityRenormalised()) viscousScale_.resize(nf); // a halo's from their owners
     else viscousScale_.clear();
 }
 
@@ -1129,9 +1242,8 @@ void WcsphSolver<Dim>::plainAtFreeSurface()
     // SPH's operator, sum_j V_j grad W_ij (f_j - f_i): a corrected divergence there reads the
     // one-sided support of a thinning sheet as expansion (densities below the guard band in the
     // run-up). The conservative forms stay conservative with any mix of operators.
-    const std::size_t nf = s_.fluid.size();
     const Real threshold = settings_.plainBelowLambda;
-    inThreadBlocks(nf, parallelThreshold, [&](std::size_t first, std::size_t count) {
+    inThreadBlocks(nt_, parallelThreshold, [&](std::size_t first, std::size_t count) {
         for (std::size_t i = first; i < first + count; ++i) {
             if (!(indicator_[i] < threshold)) continue;
             local::sphWeights(pairs_, i, AllPairs{}, ops_);

@@ -1,20 +1,15 @@
 #pragma once
-// The particles of one process in a -parallel run (issue #16), for a solver that does not know
-// about processes: the fluid and wall particles this process owns and, before each step, copies
-// of the other processes' particles within `width` of its own (the halo), which the solver then
-// steps as if they were its own.
-//
-// Why that is exact: an owned particle's rates read its neighbours' values and the neighbours'
-// own per-particle results (a correction's operators in the reverse form, delta-SPH's density
-// gradients, the walls' extrapolated pressures), which read the neighbours' neighbours; and the
-// continuity pass reads a neighbour's new velocity, whose acceleration read those results
-// around it: three layers. With width >= three kernel radii plus the step's drift, every such
-// neighbourhood is complete on this process, so the owned particles get the one-process rates
-// (summation order aside: test/mpi/testMpiDistributedStep.cpp, 1e-14 of max |v| after 100
-// steps on 2 and 3 processes; with two radii, 6e-9). The halo's
-// own rates are not complete: the halo is dropped after the step and copied afresh, with the
-// owners' new values, before the next. The price is the halo's rates computed for nothing and a
-// neighbour search every step; overlapping the exchange with the interior comes later.
+// The particles of one process in a -parallel run (issue #16): the fluid and wall particles this
+// process owns and copies of the other processes' particles within `width` of its own (the
+// halo), with width = one kernel radius plus the step's drift. The solver (WcsphSolver::setHalo,
+// through SolverHalo) computes rates for the owned particles alone and reads the halo as sources.
+// What a pair reads of a neighbour beyond its state (the walls' extrapolated pressures, a
+// correction's operators in the conservative forms, the new velocities, delta-SPH's density
+// gradients) needs the neighbour's own neighbours, which may not be here: the solver gets those
+// results from their owners between its passes (fillFluid, fillWall), three message rounds a
+// step, plus the refresh of the halo's state before it. The owned particles then get the
+// one-process rates (summation order aside: test/mpi/testMpiDistributedStep.cpp, 100 steps on 2
+// and 3 processes).
 //
 // Each particle carries its owner in the integer field `owner` (written with the output, as
 // OpenFOAM's decomposePar -cellDist). With a halo skin of 0, the fluid is re-decomposed before
@@ -22,20 +17,19 @@
 // particles that moved migrate to their new subdomain and the halo is built afresh. With a skin
 // s > 0 the halo is built s wider and kept, as a Verlet list is, until some fluid particle has
 // moved s / 2 since: until then no pair can have come within the width that was not within
-// width + s, and each step only refreshes the halo's fields from their owners (one exchange a
-// field, no decomposition, migration or search). The order of the particles is then this class's
-// (owned ones sorted by cell, then the halo by source process): the solver must keep it
-// (WcsphSolver::setKeepOrder). Each rebuild re-decomposes the particles weighted by their cost:
-// a fluid particle 4 wall particles, times a factor (field `cost`) that the measured work of
-// their process corrects once the imbalance exceeds maxImbalance (addWork). Not yet: particle
-// shifting and surface tension (a global maximum speed, more layers of neighbours), periodic
-// images, and a halo of one kernel radius with the neighbours' per-particle results exchanged
-// between the passes (today's three radii compute the halo's rates and throw them away).
+// width + s, and each step only refreshes the halo's state from its owners (one message round,
+// no decomposition, migration or search). The order of the particles is then this class's
+// (owned ones sorted by cell, then the halo by source process): the solver keeps it. Each
+// rebuild re-decomposes the particles weighted by their cost: a fluid particle 4 wall
+// particles, times a factor (field `cost`) that the measured work of their process corrects once
+// the imbalance exceeds maxImbalance (addWork). Not yet: particle shifting and surface tension (a
+// global maximum speed, the surface's own passes), periodic images.
 #include "sph/core/Export.hpp"
 #include "sph/parallel/Communicator.hpp"
 #include "sph/parallel/Decomposition.hpp"
 #include "sph/parallel/Halo.hpp"
 #include "sph/physics/FluidSystem.hpp"
+#include "sph/physics/SolverHalo.hpp"
 
 #include <cstddef>
 #include <set>
@@ -45,7 +39,7 @@
 namespace sph {
 
 template <int Dim>
-class SPH_EXPORT DistributedSystem {
+class SPH_EXPORT DistributedSystem final : public SolverHalo {
 public:
     // `system` holds, on each process, its share of the particles (any share: all of them on
     // the master, say, or none); they are decomposed and migrated here (collective).
@@ -67,9 +61,9 @@ public:
     std::size_t rebalances() const { return rebalances_; }
 
     // Before a step (collective): either drops the halo, re-decomposes the fluid and walls,
-    // migrates them and copies in a fresh halo of both sets, and returns true (the particles
-    // have changed: the solver must search afresh); or refreshes the halo's fields and returns
-    // false.
+    // migrates them and copies in a fresh halo of both sets (every field), and returns true (the
+    // particles have changed: the solver must search afresh); or refreshes the halo's state and
+    // returns false.
     bool beforeStep();
     // One line a process, for the log: its owned fluid and wall particles and its halo
     // (collective; the master's answer holds every process).
@@ -79,9 +73,12 @@ public:
     // Drops the halo (after the last step, before output or comparison).
     void dropHalo();
 
-    // The particles owned here, counted in the system's current sets.
-    std::size_t ownedFluid() const;
-    std::size_t ownedWall() const;
+    // The particles owned here: the first of the system's current sets (SolverHalo).
+    std::size_t ownedFluid() const override { return fluidHalo_.owned(); }
+    std::size_t ownedWall() const override { return wallHalo_.owned(); }
+    // The halo's entries of solver arrays from their owners (SolverHalo; one message round).
+    void fillFluid(const std::vector<Array>& arrays) const override { fill(fluidHalo_, arrays); }
+    void fillWall(const std::vector<Array>& arrays) const override { fill(wallHalo_, arrays); }
     // max |v|^2 and |a|^2 over every process's owned fluid (collective): for the solver's
     // stableStep(vmax2, amax2).
     void maxima(Real& vmax2, Real& amax2) const;
@@ -108,8 +105,11 @@ private:
     // The weights' cost factor from the measured work (collective; see addWork).
     void balance();
     void addHalo();
-    // The halo's fields from their owners (the halo of the last addHalo, its layout unchanged).
+    // The halo's state from its owners (the halo of the last addHalo, its layout unchanged): the
+    // fluid's positions, velocities, densities and density rates, what a step reads of it before
+    // the solver fills the rest (the walls are fixed).
     void refreshHalo();
+    void fill(const HaloExchange<Dim>& halo, const std::vector<Array>& arrays) const;
     // Whether some process's fluid has moved haloSkin / 2 since the last rebuild (collective).
     bool movedTooFar() const;
 

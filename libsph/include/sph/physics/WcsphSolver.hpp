@@ -90,6 +90,7 @@
 #include "sph/physics/EquationOfState.hpp"
 #include "sph/physics/FluidSystem.hpp"
 #include "sph/physics/ParticleShifting.hpp"
+#include "sph/physics/SolverHalo.hpp"
 
 #include <memory>
 #include <string>
@@ -232,6 +233,21 @@ public:
     // indexes them, a parallel run's halo (sph/parallel/DistributedSystem.hpp), which sorts them
     // itself. Call before initialise().
     void setKeepOrder(bool keep) { keepOrder_ = keep; }
+    // A -parallel run: the fluid and wall particles past halo->ownedFluid() and ownedWall() are
+    // other processes' (SolverHalo.hpp), sources only. The solver computes the rates of the owned
+    // particles and fills the halo's per-particle results from their owners between its passes:
+    // after the wall pressure (the walls' pressure, density and velocities), after the
+    // correction (its operators and the viscosity's scale, where a pair reads the neighbour's)
+    // and after the kick (the new velocities and delta-SPH's density gradients). Before each step
+    // the caller refreshes the halo's positions, velocities, densities and density rates; the
+    // step's drift then moves the halo as the owners move their particles. Call with
+    // setKeepOrder(true), before initialise(). sph::Error for what such a halo cannot serve: a
+    // correction's per-pair weights in a conservative form (the reverse pair is in the
+    // neighbour's list, and a halo particle has none), shifting and surface tension.
+    void setHalo(const SolverHalo* halo);
+    // Whether a pair (i, j) reads j's correction operator or weights, b_ji: the conservative
+    // corrected pressure forces, the reverse form's divergence.
+    bool needsNeighbourOperators() const;
     // Neighbour searches (Verlet list rebuilds) so far.
     std::size_t neighbourRebuilds() const { return rebuilds_; }
 
@@ -262,6 +278,13 @@ private:
     void correct();       // the correction's operators or weights, fallback levels
     void addSurfaceForce();
     void updateBalances(); // after the regions: every ThreadBalance's split moves
+    // A parallel run's halo (setHalo): its walls' results after the wall pressure (master thread
+    // of a region, between barriers), its operators and viscosity scales after correct(), its
+    // new velocities (if `kicked`) and density gradients after the momentum pass.
+    void fillHaloWalls();
+    void wallSourceArrays(std::size_t nf, std::size_t iw); // wall iw's source entries from its p, rho
+    void fillHaloOperators();
+    void fillHaloRates(bool kicked);
     // How gradients are formed: plain SPH, the correction's per-pair weights, or its compact
     // per-particle operators (GradientOperators) applied to sums accumulated in the pair loop.
     enum Gradient { Plain = 0, PairWeights = 1, Operators = 2 };
@@ -295,6 +318,7 @@ private:
     int gradientMode(bool correctedTerm) const;
     bool densityGradientTerm() const; // delta-SPH's diffusion: the momentum pass forms grad rho
     bool needsIndicators() const;     // Marrone's indicator for plainAtFreeSurface or shifting
+    bool usesWallSlip() const;            // the walls' tangential fluid velocity is read
     void wallSource(std::size_t iw, const Vec<Dim>& g, const Real* pairW, std::size_t first);
     void fluidPressures(); // the fluid's pressures from its densities
     bool needsRebuild() const; // evaluateRates(): searchRequired() or movedTooFar()
@@ -338,6 +362,10 @@ private:
     Real skin_ = 0.0;
     bool rebuild_ = true;
     bool keepOrder_ = false; // setKeepOrder
+    const SolverHalo* halo_ = nullptr; // setHalo
+    // The targets of the pair loops: the first nt_ fluid and ntw_ wall particles (all of them
+    // without a halo), set by lookUpFields.
+    std::size_t nt_ = 0, ntw_ = 0;
     struct StepMaxima {
         Index step = -1; // the state's step number they belong to
         Real v2 = 0.0, a2 = 0.0;
