@@ -6,8 +6,9 @@ particles are halo copies, and how many messages a step takes, for N particles p
 
 Model: a process owns a cube (square in 2D) of n = N^(1/D) particle spacings a side, inside a
 large domain (every side has a neighbour); its halo is every particle within the halo width w of
-its box: 3 kernel radii + 0.5 dx (the step's drift) + the halo skin, in spacings
-w = 3 support hOverDx + 0.5 + haloSkin hOverDx (sph/parallel/DistributedSystem.hpp). The halo is
+its box: one kernel radius + 0.5 dx (the step's drift) + the halo skin, in spacings
+w = support hOverDx + 0.5 + haloSkin hOverDx (sph/parallel/DistributedSystem.hpp; --radii 3 gives
+the three-radius halo of commits before 2d0a497, for comparison). The halo is
 then (n + 2w)^D - n^D particles, a fraction (1 + 2w/n)^D - 1 of the owned ones. A process trades
 with its 3^D - 1 neighbours (8 in 2D, 26 in 3D).
 
@@ -20,8 +21,8 @@ import argparse
 import re
 
 
-def width(support, h_over_dx, halo_skin):
-    return 3.0 * support * h_over_dx + 0.5 + halo_skin * h_over_dx
+def width(support, h_over_dx, halo_skin, radii=1.0):
+    return radii * support * h_over_dx + 0.5 + halo_skin * h_over_dx
 
 
 def fraction(n_per_rank, dim, w):
@@ -34,17 +35,17 @@ def main():
     ap.add_argument("--support", type=float, default=2.0, help="kernel support radius in h (cubic spline: 2)")
     ap.add_argument("--h-over-dx", type=float, default=1.3)
     ap.add_argument("--halo-skin", type=float, default=1.0, help="decomposeParDict haloSkin, in h")
+    ap.add_argument("--radii", type=float, default=1.0, help="kernel radii in the halo width")
     ap.add_argument("--log", nargs="*", default=[], help="damBreakFoam -parallel logs to compare")
     ap.add_argument("--cut-length", type=float, nargs="*", default=[],
                     help="length of the cut between the subdomains, in spacings, one per log")
     a = ap.parse_args()
-    w = width(a.support, a.h_over_dx, a.halo_skin)
-    one = width(a.support / 3.0, a.h_over_dx, a.halo_skin)  # one kernel radius instead of three
-    print("halo width w = %.2f spacings (one kernel radius instead of three: %.2f)" % (w, one))
-    print("dim,particlesPerProcess,haloFraction,haloFractionOneRadius,neighbourProcesses")
+    w = width(a.support, a.h_over_dx, a.halo_skin, a.radii)
+    print("halo width w = %.2f spacings" % w)
+    print("dim,particlesPerProcess,haloFraction,neighbourProcesses")
     for dim in (2, 3):
         for n in (1e4, 1e6, 1e8):
-            print("%d,%.0e,%.4f,%.4f,%d" % (dim, n, fraction(n, dim, w), fraction(n, dim, one), 3 ** dim - 1))
+            print("%d,%.0e,%.4f,%d" % (dim, n, fraction(n, dim, w), 3 ** dim - 1))
     for k, log in enumerate(a.log):
         text = open(log).read()
         rows = re.findall(r"process (\d+): (\d+) fluid \+ (\d+) wall particles, halo (\d+) \+ (\d+)", text)

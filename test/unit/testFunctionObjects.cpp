@@ -2,7 +2,8 @@
 // a controlDict-like dictionary on hand-made particle blocks; the .dat files are read back and
 // compared with closed-form values (front of a block, Martin & Moyce scalings, lattice sums of
 // kinetic and potential energy, Shepard interpolation of constant and linear pressure fields),
-// plus write control, restart continuation and the keyword errors.
+// plus write control, restart continuation, the keyword errors, and the -parallel path: the
+// parts of a system split in two, with halos, combine to the whole system's row.
 #include "sph/core/Dictionary.hpp"
 #include "sph/core/Error.hpp"
 #include "sph/functionObjects/FunctionObject.hpp"
@@ -634,3 +635,120 @@ TEST(PressureNoise, SmoothFieldIsQuietAndACheckerboardIsItsAmplitude)
     EXPECT_GT(checker.rows[0][1], 0.8 * A);
     EXPECT_LT(checker.rows[0][1], 1.2 * A);
 }
+
+// ---- reductions from parts (-parallel runs) -------------------------------------------------
+
+namespace {
+
+// Process p's view of s, split at x = cut: its own particles (x < cut for p = 0), then as a
+// halo every other particle within `radius` of one of them (DistributedSystem's layout).
+FluidSystem<2> processView(const FluidSystem<2>& s, int p, Real cut, Real radius, std::size_t& owned)
+{
+    auto mine = [&](std::size_t i) { return (s.fluid.position[i][0] < cut) == (p == 0); };
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < s.fluid.size(); ++i) {
+        if (mine(i)) order.push_back(i);
+    }
+    owned = order.size();
+    for (std::size_t j = 0; j < s.fluid.size(); ++j) {
+        bool near = false;
+        for (std::size_t k = 0; k < owned && !near; ++k) {
+            near = (s.fluid.position[j] - s.fluid.position[order[k]]).norm() <= radius;
+        }
+        if (!mine(j) && near) order.push_back(j);
+    }
+    FluidSystem<2> v = s;
+    v.fluid.resize(order.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        v.fluid.position[k] = s.fluid.position[order[k]];
+        v.fluid.velocity[k] = s.fluid.velocity[order[k]];
+        v.fluid.mass[k] = s.fluid.mass[order[k]];
+    }
+    return v;
+}
+
+TEST(ReducingFunctionObjects, PartsOfTwoProcessesGiveTheWholeSystemsRow)
+{
+    // A block with a pair of particles straddling the cut ahead of it (each is the other's only
+    // neighbour: the pair is the front only if each process sees its partner in the halo), spray
+    // beyond it, and a tower at the wall for the column height.
+    auto s = block(20, 10, 0.05);
+    for (std::size_t k = 0; k < s.fluid.size(); ++k) {
+        const auto& x = s.fluid.position[k];
+        s.fluid.velocity[k] = sph::Vec<2>(std::sin(7.0 * x[1]), x[0] * x[0]);
+    }
+    const Real cut = 1.5;
+    addParticle(s, cut - 0.03, 0.2);
+    addParticle(s, cut + 0.03, 0.2);
+    addParticle(s, 2.5, 0.2); // spray
+    addParticle(s, 0.025, 0.55);
+    addParticle(s, 0.025, 0.59);
+    s.time = 0.25;
+    s.step = 7;
+    const std::string text = "front { type surgeFront; L 0.5; } height { type columnHeight; H 0.5; L 1.0; } "
+                             "e { type energy; }";
+    const Real radius = 0.13; // 2 h, h = 1.3 dx: the halo's reach, beyond splashDistance 2 dx
+
+    TempDir whole, parts, quietDir;
+    auto one = build(text, contextIn(whole));
+    for (auto& fo : one) fo->execute(s);
+    for (auto& fo : one) fo->flush();
+
+    // The cut must matter: either process alone, without its halo, would lose the pair.
+    std::size_t owned0 = 0, owned1 = 0;
+    const FluidSystem<2> p0 = processView(s, 0, cut, radius, owned0);
+    const FluidSystem<2> p1 = processView(s, 1, cut, radius, owned1);
+    ASSERT_GT(p0.fluid.size(), owned0);
+    ASSERT_GT(p1.fluid.size(), owned1);
+    EXPECT_EQ(owned0 + owned1, s.fluid.size());
+
+    FunctionObjectContext quiet = contextIn(quietDir);
+    quiet.writes = false;
+    auto other = build(text, quiet); // process 1's copies write nothing
+    auto master = build(text, contextIn(parts));
+    for (std::size_t k = 0; k < master.size(); ++k) {
+        ASSERT_TRUE(master[k]->reduces());
+        EXPECT_LE(master[k]->reach(s.dx), radius);
+        FunctionObject::Parts a = *master[k]->partsIfDue(p0, owned0);
+        const FunctionObject::Parts b = *other[k]->partsIfDue(p1, owned1);
+        for (std::size_t i = 0; i < a.sums.size(); ++i) a.sums[i] += b.sums[i];
+        for (std::size_t i = 0; i < a.maxima.size(); ++i) a.maxima[i] = std::max(a.maxima[i], b.maxima[i]);
+        master[k]->writeTotals(s, a);
+        master[k]->flush();
+    }
+    for (const char* name : {"front", "height", "e"}) {
+        const std::string file = std::string(name) + ".dat";
+        const DatFile w = readDat(whole.path() / "postProcessing" / name / "0" / file);
+        const DatFile p = readDat(parts.path() / "postProcessing" / name / "0" / file);
+        ASSERT_EQ(w.rows.size(), 1u);
+        ASSERT_EQ(p.rows.size(), 1u);
+        for (std::size_t i = 0; i < w.rows[0].size(); ++i) expectClose(p.rows[0][i], w.rows[0][i]);
+    }
+    // What the cut would lose without the halo: the pair is the front (at cut + 0.03 + dx / 2).
+    const DatFile front = readDat(whole.path() / "postProcessing" / "front" / "0" / "front.dat");
+    expectClose(front.rows.at(0).at(1), cut + 0.03 + 0.025);
+    const DatFile height = readDat(whole.path() / "postProcessing" / "height" / "0" / "height.dat");
+    expectClose(height.rows.at(0).at(1), 0.59 + 0.025);
+    EXPECT_FALSE(fs::exists(quietDir.path() / "postProcessing"));
+}
+
+TEST(ReducingFunctionObjects, AModelThatGathersSaysSoWhenAskedForParts)
+{
+    TempDir dir;
+    auto fos = build("p { type pressureNoise; H 1; }", contextIn(dir));
+    ASSERT_EQ(fos.size(), 1u);
+    EXPECT_FALSE(fos[0]->reduces());
+    EXPECT_THROW(fos[0]->partsIfDue(block(2, 2, 0.1), 4), sph::Error);
+}
+
+TEST(ReducingFunctionObjects, OnlyTheFlaggedEntriesAreBuilt)
+{
+    TempDir dir;
+    auto fos = FunctionObject::New(Dictionary::parse("a { type energy; } b { type surgeFront; L 1; } c { type energy; }",
+                                                     "system/controlDict"),
+                                   contextIn(dir), {false, true, false});
+    ASSERT_EQ(fos.size(), 1u);
+    EXPECT_EQ(fos[0]->name(), "b");
+}
+
+} // namespace

@@ -5,13 +5,14 @@
 #include "SurgeFront.hpp"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace sph {
 
 ColumnHeight::ColumnHeight(const std::string& name, const Dictionary& dict,
                            const FunctionObjectContext& context)
-    : FunctionObjectOf(name, dict, context),
+    : ReducingFunctionObjectOf(name, dict, context),
       H0_(dict.get<Real>("H")),
       a_(dict.get<Real>("L")),
       wallPosition_(dict.getOrDefault<Real>("wallPosition", 0.0)),
@@ -30,29 +31,42 @@ ColumnHeight::ColumnHeight(const std::string& name, const Dictionary& dict,
         dict.error("splashDistance", "splashDistance must be >= 0 (0 switches it off)");
     }
     dict.checkUnknownKeys({"type"}); // before the file is created: a typo leaves no empty file
-    file_.emplace(context.caseRoot, name, context.startTime,
-                  std::vector<std::string>{"height", "tau", "H"}, context.restart);
+    openFile({"height", "tau", "H"});
 }
 
 template <int Dim>
-void ColumnHeight::writeRow(const FluidSystem<Dim>& s)
+FunctionObject::Parts ColumnHeight::partsOf(const FluidSystem<Dim>& s, std::size_t owned) const
 {
     if constexpr (Dim < 2) {
         throw Error("Function object '" + name() + "' (columnHeight) needs a 2D or 3D case");
     } else {
         const Real band = SurgeFront::lengthOrSpacings(band_, 2.0, s.dx, name(), "band");
-        const Real offset = SurgeFront::lengthOrSpacings(frontOffset_, 0.5, s.dx, name(), "frontOffset");
-        const Real splash = SurgeFront::lengthOrSpacings(splashDistance_, 2.0, s.dx, name(), "splashDistance");
-        const Real top = SurgeFront::outermost<Dim>(s.fluid.position, Dim - 1, wallPosition_ + band, splash);
-        const Real height = top - floorPosition_ + offset;
-        const Real g = s.gravity.norm();
-        file_->write(s.time, {height, s.time * std::sqrt(g / a_), height / H0_});
+        return {{}, {SurgeFront::outermost<Dim>(s.fluid.position, owned, Dim - 1, wallPosition_ + band, reach(s.dx))}};
     }
 }
 
-template void ColumnHeight::writeRow<1>(const FluidSystem<1>&);
-template void ColumnHeight::writeRow<2>(const FluidSystem<2>&);
-template void ColumnHeight::writeRow<3>(const FluidSystem<3>&);
+template <int Dim>
+void ColumnHeight::totalsRow(const FluidSystem<Dim>& s, const Parts& total)
+{
+    const Real offset = SurgeFront::lengthOrSpacings(frontOffset_, 0.5, s.dx, name(), "frontOffset");
+    const Real top = total.maxima.at(0);
+    const Real height = std::isfinite(top) ? top - floorPosition_ + offset : std::numeric_limits<Real>::quiet_NaN();
+    const Real g = s.gravity.norm();
+    file_->write(s.time, {height, s.time * std::sqrt(g / a_), height / H0_});
+}
+
+Real ColumnHeight::reach(Real dx) const
+{
+    return SurgeFront::lengthOrSpacings(splashDistance_, 2.0, dx, name(), "splashDistance");
+}
+
+#define SPH_COLUMN_HEIGHT_INSTANTIATE(D)                                                          \
+    template FunctionObject::Parts ColumnHeight::partsOf<D>(const FluidSystem<D>&, std::size_t) const; \
+    template void ColumnHeight::totalsRow<D>(const FluidSystem<D>&, const Parts&);
+SPH_COLUMN_HEIGHT_INSTANTIATE(1)
+SPH_COLUMN_HEIGHT_INSTANTIATE(2)
+SPH_COLUMN_HEIGHT_INSTANTIATE(3)
+#undef SPH_COLUMN_HEIGHT_INSTANTIATE
 
 } // namespace sph
 

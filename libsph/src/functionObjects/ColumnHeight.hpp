@@ -24,13 +24,16 @@
 
 namespace sph {
 
-class ColumnHeight : public FunctionObjectOf<ColumnHeight> {
+class ColumnHeight : public ReducingFunctionObjectOf<ColumnHeight> {
 public:
     ColumnHeight(const std::string& name, const Dictionary& dict,
                  const FunctionObjectContext& context);
 
+    Real reach(Real dx) const override;
     template <int Dim>
-    void writeRow(const FluidSystem<Dim>& s);
+    Parts partsOf(const FluidSystem<Dim>& s, std::size_t owned) const;
+    template <int Dim>
+    void totalsRow(const FluidSystem<Dim>& s, const Parts& total);
 
 private:
     Real H0_;

@@ -15,10 +15,8 @@ DropletShape::DropletShape(const std::string& name, const Dictionary& dict, cons
 {
     if (surfaceOffset_ && !(*surfaceOffset_ >= 0)) dict.error("surfaceOffset", "surfaceOffset must be >= 0");
     dict.checkUnknownKeys({"type"}); // before the file is created: a typo leaves no empty file
-    file_.emplace(context.caseRoot, name, context.startTime,
-                  std::vector<std::string>{"kineticEnergy", "meanCurvature", "curvatureStd", "pressureInside",
-                                           "radiusMin", "radiusMax", "equivalentRadius"},
-                  context.restart);
+    openFile({"kineticEnergy", "meanCurvature", "curvatureStd", "pressureInside", "radiusMin", "radiusMax",
+              "equivalentRadius"});
 }
 
 template <int Dim>

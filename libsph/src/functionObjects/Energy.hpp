@@ -20,12 +20,14 @@
 
 namespace sph {
 
-class Energy : public FunctionObjectOf<Energy> {
+class Energy : public ReducingFunctionObjectOf<Energy> {
 public:
     Energy(const std::string& name, const Dictionary& dict, const FunctionObjectContext& context);
 
     template <int Dim>
-    void writeRow(const FluidSystem<Dim>& s);
+    Parts partsOf(const FluidSystem<Dim>& s, std::size_t owned) const;
+    template <int Dim>
+    void totalsRow(const FluidSystem<Dim>& s, const Parts& total);
 
 private:
     Real referenceLevel_;

@@ -1,6 +1,8 @@
 // Function-object base: registry, construction of a `functions { }` dictionary, write control.
 #include "sph/functionObjects/FunctionObject.hpp"
 
+#include "sph/core/Error.hpp"
+
 namespace sph {
 
 const std::vector<std::string>& FunctionObject::stateFields()
@@ -17,10 +19,14 @@ FunctionObject::Registry& FunctionObject::registry()
 }
 
 std::vector<std::unique_ptr<FunctionObject>> FunctionObject::New(const Dictionary& functions,
-                                                                 const FunctionObjectContext& context)
+                                                                 const FunctionObjectContext& context,
+                                                                 const std::vector<bool>& which)
 {
     std::vector<std::unique_ptr<FunctionObject>> out;
-    for (const std::string& name : functions.keys()) {
+    const std::vector<std::string> names = functions.keys();
+    for (std::size_t k = 0; k < names.size(); ++k) {
+        if (!which.empty() && !(k < which.size() && which[k])) continue;
+        const std::string& name = names[k];
         const Dictionary* d = functions.findSubDict(name);
         if (!d) functions.error(name, "Function object '" + name + "' must be a dictionary { type ...; }");
         out.push_back(registry().select(*d, name, *d, context));
@@ -41,5 +47,24 @@ FunctionObject::FunctionObject(const std::string& name, const Dictionary& dict,
         }
     }
 }
+
+void FunctionObject::openFile(const std::vector<std::string>& columns)
+{
+    if (context_.writes) file_.emplace(context_.caseRoot, name_, context_.startTime, columns, context_.restart);
+}
+
+namespace {
+[[noreturn]] void notReducing(const std::string& name)
+{
+    throw Error("Function object '" + name + "' does not reduce from parts (FunctionObject::reduces)");
+}
+} // namespace
+
+FunctionObject::Parts FunctionObject::parts(const FluidSystem<1>&, std::size_t) const { notReducing(name_); }
+FunctionObject::Parts FunctionObject::parts(const FluidSystem<2>&, std::size_t) const { notReducing(name_); }
+FunctionObject::Parts FunctionObject::parts(const FluidSystem<3>&, std::size_t) const { notReducing(name_); }
+void FunctionObject::writeTotals(const FluidSystem<1>&, const Parts&) { notReducing(name_); }
+void FunctionObject::writeTotals(const FluidSystem<2>&, const Parts&) { notReducing(name_); }
+void FunctionObject::writeTotals(const FluidSystem<3>&, const Parts&) { notReducing(name_); }
 
 } // namespace sph

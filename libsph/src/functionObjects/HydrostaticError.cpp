@@ -46,8 +46,7 @@ HydrostaticError::HydrostaticError(const std::string& name, const Dictionary& di
     }
     dict.checkUnknownKeys({"type"}); // before the file is created: a typo leaves no empty file
     eos_ = caseEquationOfState(context, name);
-    file_.emplace(context.caseRoot, name, context.startTime,
-                  std::vector<std::string>{"maxError", "rmsError", "particles"}, context.restart);
+    openFile({"maxError", "rmsError", "particles"});
 }
 
 template <int Dim>

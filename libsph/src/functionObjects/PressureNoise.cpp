@@ -17,8 +17,7 @@ PressureNoise::PressureNoise(const std::string& name, const Dictionary& dict,
     if (!(H_ > 0)) dict.error("H", "H must be positive (the reference height of rho g H)");
     if (radius_ && !(*radius_ > 0)) dict.error("radius", "radius must be positive");
     dict.checkUnknownKeys({"type"}); // before the file is created: a typo leaves no empty file
-    file_.emplace(context.caseRoot, name, context.startTime,
-                  std::vector<std::string>{"rms", "rmsOverRhoGH"}, context.restart);
+    openFile({"rms", "rmsOverRhoGH"});
 }
 
 template <int Dim>

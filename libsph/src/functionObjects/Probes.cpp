@@ -89,7 +89,7 @@ Probes::Probes(const std::string& name, const Dictionary& dict,
     dict.checkUnknownKeys({"type"}); // before the file is created: a typo leaves no empty file
     std::vector<std::string> columns;
     for (std::size_t k = 0; k < points_.size(); ++k) columns.push_back("p" + std::to_string(k));
-    file_.emplace(context.caseRoot, name, context.startTime, columns, context.restart);
+    openFile(columns);
 }
 
 template <int Dim>

@@ -25,7 +25,7 @@ Real SurgeFront::lengthOrSpacings(const std::optional<Real>& value, Real spacing
 
 SurgeFront::SurgeFront(const std::string& name, const Dictionary& dict,
                        const FunctionObjectContext& context)
-    : FunctionObjectOf(name, dict, context),
+    : ReducingFunctionObjectOf(name, dict, context),
       L_(dict.get<Real>("L")),
       wallPosition_(dict.getOrDefault<Real>("wallPosition", 0.0)),
       frontOffset_(dict.getOptional<Real>("frontOffset")),
@@ -36,8 +36,7 @@ SurgeFront::SurgeFront(const std::string& name, const Dictionary& dict,
         dict.error("splashDistance", "splashDistance must be >= 0 (0 switches it off)");
     }
     dict.checkUnknownKeys({"type"}); // before the file is created: a typo leaves no empty file
-    file_.emplace(context.caseRoot, name, context.startTime,
-                  std::vector<std::string>{"xFront", "T", "Z"}, context.restart);
+    openFile({"xFront", "T", "Z"});
 }
 
 namespace {
@@ -53,10 +52,10 @@ bool outer(const Candidate& a, const Candidate& b) { return a.x > b.x || (a.x ==
 // The `count` outermost candidates (outermost first) that come after `after` (if given), by a
 // parallel scan: each thread keeps its own `count` outermost, and the lists are merged.
 template <int Dim>
-std::vector<Candidate> outermostAfter(const std::vector<Vec<Dim>>& x, int axis, Real below,
-                                      const Candidate* after, std::size_t count)
+std::vector<Candidate> outermostAfter(const std::vector<Vec<Dim>>& x, std::size_t candidates, int axis,
+                                      Real below, const Candidate* after, std::size_t count)
 {
-    const Index n = Index(x.size());
+    const Index n = Index(candidates);
     std::vector<Candidate> out;
 #pragma omp parallel if (n >= parallelThreshold)
     {
@@ -104,7 +103,8 @@ std::vector<char> attached(const std::vector<Vec<Dim>>& x, const std::vector<Can
 } // namespace
 
 template <int Dim>
-Real SurgeFront::outermost(const std::vector<Vec<Dim>>& x, int axis, Real below, Real splashDistance)
+Real SurgeFront::outermost(const std::vector<Vec<Dim>>& x, std::size_t candidates, int axis, Real below,
+                           Real splashDistance)
 {
     // Candidates from the outermost inwards; an isolated one (no other particle within
     // splashDistance) is a splash. They are found and tested in batches of 1, 2, 4, ... by
@@ -114,7 +114,7 @@ Real SurgeFront::outermost(const std::vector<Vec<Dim>>& x, int axis, Real below,
     std::vector<Candidate> batch;
     for (std::size_t count = 1;; count *= 2) {
         const Candidate* after = batch.empty() ? nullptr : &batch.back();
-        std::vector<Candidate> next = outermostAfter<Dim>(x, axis, below, after, count);
+        std::vector<Candidate> next = outermostAfter<Dim>(x, candidates, axis, below, after, count);
         if (next.empty()) break;
         if (!(splashDistance > 0.0)) return next.front().x;
         const std::vector<char> near = attached<Dim>(x, next, d2);
@@ -124,23 +124,30 @@ Real SurgeFront::outermost(const std::vector<Vec<Dim>>& x, int axis, Real below,
         if (next.size() < count) break;
         batch.swap(next);
     }
-    return std::numeric_limits<Real>::quiet_NaN();
+    return -std::numeric_limits<Real>::infinity();
 }
 
 template <int Dim>
-void SurgeFront::writeRow(const FluidSystem<Dim>& s)
+FunctionObject::Parts SurgeFront::partsOf(const FluidSystem<Dim>& s, std::size_t owned) const
+{
+    const Real anywhere = std::numeric_limits<Real>::infinity(); // no band: every particle
+    return {{}, {outermost<Dim>(s.fluid.position, owned, 0, anywhere, reach(s.dx))}};
+}
+
+template <int Dim>
+void SurgeFront::totalsRow(const FluidSystem<Dim>& s, const Parts& total)
 {
     const Real offset = lengthOrSpacings(frontOffset_, 0.5, s.dx, name(), "frontOffset");
-    const Real splash = lengthOrSpacings(splashDistance_, 2.0, s.dx, name(), "splashDistance");
-    const Real anywhere = std::numeric_limits<Real>::infinity(); // no band: every particle
-    const Real xFront = outermost<Dim>(s.fluid.position, 0, anywhere, splash) - wallPosition_ + offset;
+    const Real outer = total.maxima.at(0);
+    const Real xFront = std::isfinite(outer) ? outer - wallPosition_ + offset : std::numeric_limits<Real>::quiet_NaN();
     const Real g = s.gravity.norm();
     file_->write(s.time, {xFront, s.time * std::sqrt(2.0 * g / L_), xFront / L_});
 }
 
 #define SPH_SURGE_FRONT_INSTANTIATE(D)                                                          \
-    template Real SurgeFront::outermost<D>(const std::vector<Vec<D>>&, int, Real, Real);         \
-    template void SurgeFront::writeRow<D>(const FluidSystem<D>&);
+    template Real SurgeFront::outermost<D>(const std::vector<Vec<D>>&, std::size_t, int, Real, Real);      \
+    template FunctionObject::Parts SurgeFront::partsOf<D>(const FluidSystem<D>&, std::size_t) const; \
+    template void SurgeFront::totalsRow<D>(const FluidSystem<D>&, const Parts&);
 SPH_SURGE_FRONT_INSTANTIATE(1)
 SPH_SURGE_FRONT_INSTANTIATE(2)
 SPH_SURGE_FRONT_INSTANTIATE(3)

@@ -15,6 +15,9 @@
 //   would otherwise make the measured front jump ahead. Anything attached to the jet, even a one-particle film (neighbours at
 //   about dx), still counts. The candidates are visited from the largest x down in batches of 1,
 //   2, 4, ..., each found and tested by a parallel scan of the fluid: usually two scans per write.
+//   In a -parallel run each process finds the outermost of its own particles (tested against
+//   its halo too: splashDistance must be within a kernel radius, else the fluid is gathered)
+//   and the run takes the maximum.
 // If no fluid particle qualifies, xFront and Z are NaN.
 //
 // Keywords: type surgeFront; L (required, > 0); wallPosition (default 0); frontOffset
@@ -28,7 +31,7 @@
 
 namespace sph {
 
-class SurgeFront : public FunctionObjectOf<SurgeFront> {
+class SurgeFront : public ReducingFunctionObjectOf<SurgeFront> {
 public:
     // A length keyword given in metres, or by default `spacings` particle spacings (shared
     // with columnHeight); an error naming the keyword when dx is not known.
@@ -37,15 +40,20 @@ public:
     SurgeFront(const std::string& name, const Dictionary& dict,
                const FunctionObjectContext& context);
 
+    Real reach(Real dx) const override { return lengthOrSpacings(splashDistance_, 2.0, dx, name(), "splashDistance"); }
     template <int Dim>
-    void writeRow(const FluidSystem<Dim>& s);
+    Parts partsOf(const FluidSystem<Dim>& s, std::size_t owned) const;
+    template <int Dim>
+    void totalsRow(const FluidSystem<Dim>& s, const Parts& total);
 
-    // The largest coordinate `axis` of the positions x[i] with x[i][0] < below (every i if below
-    // is +infinity), skipping particles with no other point of x closer than splashDistance
-    // (none skipped if it is 0); NaN if none is left. Shared with columnHeight (its band at the
-    // wall is the bound, tested in the scan instead of a mask built by a pass of its own).
+    // The largest coordinate `axis` of the positions x[i], i < candidates, with x[i][0] < below
+    // (every one if below is +infinity), skipping particles with no other point of x closer
+    // than splashDistance (none skipped if it is 0); -infinity if none is left. Shared with
+    // columnHeight (its band at the wall is the bound, tested in the scan instead of a mask
+    // built by a pass of its own).
     template <int Dim>
-    static Real outermost(const std::vector<Vec<Dim>>& x, int axis, Real below, Real splashDistance);
+    static Real outermost(const std::vector<Vec<Dim>>& x, std::size_t candidates, int axis, Real below,
+                          Real splashDistance);
 
 private:
     Real L_;

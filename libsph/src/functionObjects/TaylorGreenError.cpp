@@ -20,10 +20,7 @@ TaylorGreenError::TaylorGreenError(const std::string& name, const Dictionary& di
     if (!(nu_ >= 0)) dict.error("nu", "nu must not be negative");
     if (!(L_ > 0)) dict.error("L", "L must be positive (the period)");
     dict.checkUnknownKeys({"type"});
-    file_.emplace(context.caseRoot, name, context.startTime,
-                  std::vector<std::string>{"L2", "kineticEnergy", "kineticEnergyExact", "energyError", "maxSpeed",
-                                           "maxSpeedExact"},
-                  context.restart);
+    openFile({"L2", "kineticEnergy", "kineticEnergyExact", "energyError", "maxSpeed", "maxSpeedExact"});
 }
 
 template <int Dim>

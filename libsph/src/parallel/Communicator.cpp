@@ -77,6 +77,8 @@ Real Communicator::max(Real x) const
 
 void Communicator::sum(std::vector<long long>& values) const { reduce(mpi_, values.data(), int(values.size()), Op::Sum); }
 
+void Communicator::sum(std::vector<Real>& values) const { reduce(mpi_, values.data(), int(values.size()), Op::Sum); }
+
 void Communicator::min(std::vector<Real>& values) const { reduce(mpi_, values.data(), int(values.size()), Op::Min); }
 
 void Communicator::max(std::vector<Real>& values) const { reduce(mpi_, values.data(), int(values.size()), Op::Max); }

@@ -16,6 +16,7 @@
 #include "sph/parallel/DistributedSystem.hpp"
 #include "sph/particles/Periodicity.hpp"
 #include "sph/physics/WcsphSolver.hpp"
+#include "RunFunctions.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -24,7 +25,6 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <vector>
 #ifdef _OPENMP
@@ -263,46 +263,13 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         solver.setHalo(distributed.get()); // its layout (owned, then halo) is the distributed system's
     }
     solver.initialise(restart && s.fluid.hasVector("acceleration") && s.fluid.hasScalar("densityRate"));
-    // What the function objects read: the whole system, on the master (in a parallel run,
-    // gathered there at the steps at which one is due, collective; the output is written in
-    // pieces instead). Only the fields they read are gathered (all of them, sorted, if one reads
-    // every field), without sorting.
-    FluidSystem<Dim> all;
-    bool foReadEvery = false;
-    auto whole = [&]() -> FluidSystem<Dim>& { return distributed ? all : s; };
-
     FunctionObjectContext ctx;
     ctx.caseRoot = c.root();
     ctx.startTime = s.time;
     ctx.startTimeName = time.timeName(s.time);
     ctx.restart = restart;
     ctx.dimension = Dim;
-    std::vector<std::unique_ptr<FunctionObject>> functions;
-    if (const Dictionary* fd = c.controlDict().findSubDict("functions")) {
-        if (comm.master()) functions = FunctionObject::New(*fd, ctx);
-        else c.controlDict().checkUnknownKeys({"application", "libs", "functions"});
-    }
-
-    if (distributed) {
-        std::set<std::string> fields(FunctionObject::stateFields().begin(), FunctionObject::stateFields().end());
-        for (auto& fo : functions) {
-            const FunctionObject::FieldsRead r = fo->fieldsRead();
-            foReadEvery = foReadEvery || r.every;
-            fields.insert(r.extra.begin(), r.extra.end());
-        }
-        foReadEvery = comm.max(Real(foReadEvery)) > 0;
-        distributed->selectGatheredFields(std::vector<std::string>(fields.begin(), fields.end()));
-    }
-    // Gathers for the function objects if one is due (collective); whether they are to run.
-    auto gatherForFunctions = [&] {
-        if (!distributed) return true;
-        bool due = false;
-        for (auto& fo : functions) due = due || fo->isDue(s.step, s.time);
-        if (comm.max(Real(due)) == 0) return false;
-        all = foReadEvery ? distributed->gathered() : distributed->gatheredSelected();
-        return true;
-    };
-
+    RunFunctions<Dim> functions(c, ctx, s, distributed.get(), solver.kernel().support() * solver.h(), comm);
     // Every keyword of the files the solver owns must have been read by now.
     c.controlDict().checkUnknownKeys({"application", "libs", "functions"});
     c.dict("system/sphSchemes").checkUnknownKeys({});
@@ -338,9 +305,11 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         write("fluid", w.fluid, fluidPvd);
     };
     // What a parallel run writes: each process's own particles.
+    FluidSystem<Dim> owned;
     auto pieces = [&]() -> FluidSystem<Dim>& {
-        if (distributed) all = distributed->owned();
-        return whole();
+        if (!distributed) return s;
+        owned = distributed->owned();
+        return owned;
     };
 
     std::vector<long long> counts{(long long)s.fluid.size(), (long long)s.wall.size()};
@@ -357,9 +326,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
               << ", correction " << solver.correction().type() << ", c0 " << solver.eos().c0() << " m/s"
               << (restart ? ", restart" : "") << " from time " << startDir << "\n";
     if (distributed) std::cout << distributed->summary(); // collective
-    if (gatherForFunctions()) {
-        for (auto& fo : functions) fo->execute(whole());
-    }
+    functions.execute();
 
     RunSummary summary;
     const auto start = Clock::now();
@@ -424,9 +391,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
                << "/ and " << fluidPvd.path().filename().string();
             throw Error(ss.str());
         }
-        if (gatherForFunctions()) {
-            for (auto& fo : functions) fo->execute(whole());
-        }
+        functions.execute();
         if (threads.enabled()) {
             const std::string changed = threads.record(std::chrono::duration<double>(Clock::now() - stepStart).count(),
                                                        ThreadAdapter::processCpuSeconds() - cpuStart);
@@ -434,7 +399,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
         }
         if (landed) {
             writeState(pieces()); // an output time, or the end time
-            for (auto& fo : functions) fo->flush(); // a restart from here finds every row before it
+            functions.flush(); // a restart from here finds every row before it
             solver.requestNeighbourRebuild(); // a restart from here searches afresh too
         }
         if (s.time >= nextLog || landed) {

@@ -27,6 +27,7 @@ struct FunctionObjectContext {
     Real startTime = 0.0;
     bool restart = false;            // continue existing files, dropping rows at or after startTime
     int dimension = 2;
+    bool writes = true;              // false: another process writes the rows (-parallel runs)
 };
 
 class SPH_EXPORT FunctionObject {
@@ -34,9 +35,11 @@ public:
     using Registry = sph::Registry<FunctionObject, const std::string&, const Dictionary&,
                                    const FunctionObjectContext&>;
     static Registry& registry();
-    // Builds every entry of a `functions { ... }` dictionary (each a sub-dictionary with `type`).
+    // Builds every entry of a `functions { ... }` dictionary (each a sub-dictionary with `type`),
+    // or those whose flag in `which` (one an entry, in order) is set.
     static std::vector<std::unique_ptr<FunctionObject>> New(const Dictionary& functions,
-                                                            const FunctionObjectContext& context);
+                                                            const FunctionObjectContext& context,
+                                                            const std::vector<bool>& which = {});
 
     FunctionObject(const std::string& name, const Dictionary& dict, const FunctionObjectContext& context);
     virtual ~FunctionObject() = default;
@@ -70,6 +73,36 @@ public:
     virtual void write(const FluidSystem<2>& s) = 0;
     virtual void write(const FluidSystem<3>& s) = 0;
 
+    // A -parallel run's alternative to gathering the particles on the master, for a row made of
+    // sums and maxima over the fluid particles (ReducingFunctionObjectOf; the built-in
+    // surgeFront, columnHeight and energy): each process computes the parts of its own particles
+    // (the first `owned` fluid particles of s; the rest are a halo holding every particle within
+    // a kernel radius of them, at their current positions), the run adds the sums and takes the
+    // maxima over the processes, and the master writes the row from the totals. A model that
+    // reduces is built on every process (context.writes false but on the master) and opens its
+    // file with openFile.
+    struct Parts {
+        std::vector<Real> sums;
+        std::vector<Real> maxima;
+    };
+    virtual bool reduces() const { return false; }
+    // How far from a particle its part reads the others (at most a kernel radius to reduce).
+    virtual Real reach(Real /*dx*/) const { return 0.0; }
+    // This process's parts when the step is due (and counts as the call), else nothing.
+    template <int Dim>
+    std::optional<Parts> partsIfDue(const FluidSystem<Dim>& s, std::size_t owned)
+    {
+        if (!due(s.step, s.time)) return std::nullopt;
+        return parts(s, owned);
+    }
+    virtual Parts parts(const FluidSystem<1>& s, std::size_t owned) const;
+    virtual Parts parts(const FluidSystem<2>& s, std::size_t owned) const;
+    virtual Parts parts(const FluidSystem<3>& s, std::size_t owned) const;
+    // The row from every process's parts combined (on the writing process).
+    virtual void writeTotals(const FluidSystem<1>& s, const Parts& total);
+    virtual void writeTotals(const FluidSystem<2>& s, const Parts& total);
+    virtual void writeTotals(const FluidSystem<3>& s, const Parts& total);
+
     // Puts every row written so far into the file. The solvers call it at every output time, so
     // that a restart from any time directory finds all the rows before it (between outputs the
     // file is flushed about once a second, see DataFile::write).
@@ -80,6 +113,9 @@ public:
 
 protected:
     std::optional<DataFile> file_; // the model's rows, if it writes any
+    // Opens postProcessing/<name>/<startTime>/<name>.dat with these columns, unless another
+    // process writes the rows.
+    void openFile(const std::vector<std::string>& columns);
 
 private:
     // The multiple of the interval a time has reached (a relative 1e-9 tolerance, so a step
@@ -107,6 +143,30 @@ public:
     void write(const FluidSystem<1>& s) override { static_cast<Model&>(*this).template writeRow<1>(s); }
     void write(const FluidSystem<2>& s) override { static_cast<Model&>(*this).template writeRow<2>(s); }
     void write(const FluidSystem<3>& s) override { static_cast<Model&>(*this).template writeRow<3>(s); }
+};
+
+// A model whose row is reduced from parts (see FunctionObject::Parts). It implements
+//   template <int Dim> Parts partsOf(const FluidSystem<Dim>& s, std::size_t owned) const;
+//   template <int Dim> void totalsRow(const FluidSystem<Dim>& s, const Parts& total);
+// A one-process run writes the row from the whole system's parts: the same path.
+template <class Model>
+class ReducingFunctionObjectOf : public FunctionObject {
+public:
+    using FunctionObject::FunctionObject;
+    FieldsRead fieldsRead() const override { return {false, {}}; }
+    bool reduces() const override { return true; }
+    void write(const FluidSystem<1>& s) override { writeTotals(s, parts(s, s.fluid.size())); }
+    void write(const FluidSystem<2>& s) override { writeTotals(s, parts(s, s.fluid.size())); }
+    void write(const FluidSystem<3>& s) override { writeTotals(s, parts(s, s.fluid.size())); }
+    Parts parts(const FluidSystem<1>& s, std::size_t owned) const override { return model().template partsOf<1>(s, owned); }
+    Parts parts(const FluidSystem<2>& s, std::size_t owned) const override { return model().template partsOf<2>(s, owned); }
+    Parts parts(const FluidSystem<3>& s, std::size_t owned) const override { return model().template partsOf<3>(s, owned); }
+    void writeTotals(const FluidSystem<1>& s, const Parts& t) override { static_cast<Model&>(*this).template totalsRow<1>(s, t); }
+    void writeTotals(const FluidSystem<2>& s, const Parts& t) override { static_cast<Model&>(*this).template totalsRow<2>(s, t); }
+    void writeTotals(const FluidSystem<3>& s, const Parts& t) override { static_cast<Model&>(*this).template totalsRow<3>(s, t); }
+
+private:
+    const Model& model() const { return static_cast<const Model&>(*this); }
 };
 
 } // namespace sph

@@ -42,6 +42,7 @@ public:
     Real max(Real x) const;
     // Element-wise, in place.
     void sum(std::vector<long long>& values) const;
+    void sum(std::vector<Real>& values) const;
     void min(std::vector<Real>& values) const;
     void max(std::vector<Real>& values) const;
     void barrier() const;

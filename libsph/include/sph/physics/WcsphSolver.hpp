@@ -318,7 +318,7 @@ private:
     int gradientMode(bool correctedTerm) const;
     bool densityGradientTerm() const; // delta-SPH's diffusion: the momentum pass forms grad rho
     bool needsIndicators() const;     // Marrone's indicator for plainAtFreeSurface or shifting
-    bool usesWallSlip() const;            // the walls' tangential fluid velocity is read
+    bool usesWallSlip() const;        // the walls' tangential fluid velocity is read
     void wallSource(std::size_t iw, const Vec<Dim>& g, const Real* pairW, std::size_t first);
     void fluidPressures(); // the fluid's pressures from its densities
     bool needsRebuild() const; // evaluateRates(): searchRequired() or movedTooFar()
