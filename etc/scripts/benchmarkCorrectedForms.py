@@ -4,6 +4,7 @@
     benchmarkCorrectedForms.py [--case damBreak2D | damBreakPressure2D] [--dx 0.02 ...] [--endTime 2.0]
                                [--threads 1] [--out benchmarks/correctedForms.csv] [--plainBelowLambda 0]
                                [--corrections ...] [--forms ...] [--shifting ...] [--dissipation ...]
+                               [--set FILE:ENTRY=VALUE ...] [--append]
 
 For each dx x correction x correctedForm (nonConservative adjoint reverse) x shifting (none
 deltaPlus) x dissipation (deltaSPH: delta-SPH's density diffusion, delta 0.1, and Monaghan's
@@ -16,7 +17,9 @@ densityGradient only; riemann: without densityGradient, which only delta-SPH rea
                        [0.4, min(3.3, reached)];
   damBreakPressure2D:  Buchner (2002)'s metrics (buchnerPressure.py): impact T error, plateau
                        mean error, probe noise.
-One run at a time, on --threads threads (a shared machine: see doc/performance.md).
+One run at a time, on --threads threads (a shared machine: see doc/performance.md). --set passes
+further -set options to every run (recorded in the column `sets`), e.g. a tank that is a whole
+number of a coarser dx; --append adds rows to an existing CSV.
 """
 import argparse
 import csv
@@ -41,7 +44,7 @@ DISSIPATION = {
 }
 
 
-def run(bindir, case, corr, form, shifting, dissipation, dx, end, threads, plainBelowLambda):
+def run(bindir, case, corr, form, shifting, dissipation, dx, end, threads, plainBelowLambda, extra):
     gradient = " densityGradient" if dissipation == "deltaSPH" else ""
     terms = "(%s)" % gradient.strip() if corr == "none" else "(pressureGradient divergence%s)" % gradient
     correction = "{ type none; }" if corr == "none" else "{ type %s; maxConditionNumber 20; }" % corr
@@ -54,6 +57,8 @@ def run(bindir, case, corr, form, shifting, dissipation, dx, end, threads, plain
             "-set", "system/sphSchemes:plainBelowLambda=%g" % plainBelowLambda,
             "-set", "system/sphSchemes:densityDiffusion=" + DISSIPATION[dissipation][0],
             "-set", "system/sphSchemes:artificialViscosity=" + DISSIPATION[dissipation][1]]
+    for e in extra:
+        sets += ["-set", e]
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     subprocess.run([os.path.join(bindir, "generateParticles"), "-case", case] + sets, check=True,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
@@ -111,16 +116,20 @@ def main():
     ap.add_argument("--forms", nargs="+", default=["nonConservative", "adjoint", "reverse"])
     ap.add_argument("--shifting", nargs="+", default=["none", "deltaPlus"])
     ap.add_argument("--dissipation", nargs="+", default=["deltaSPH", "riemann"], choices=sorted(DISSIPATION))
+    ap.add_argument("--set", action="append", default=[], dest="sets", metavar="FILE:ENTRY=VALUE")
+    ap.add_argument("--append", action="store_true")
     a = ap.parse_args()
     bindir = os.path.join(os.environ.get("SPH_BUILD_DIR", os.path.join(project, "build")), "bin")
     commit = subprocess.run(["git", "-C", project, "rev-parse", "--short", "HEAD"], stdout=subprocess.PIPE,
                             text=True).stdout.strip()
     fields = ["case", "correction", "form", "shifting", "dissipation", "plainBelowLambda", "dx", "endTime", "threads", "reached",
               "guard", "wallTime", "particleStepsPerSecond", "pressureNoise", "frontError", "impactError",
-              "meanError", "probeNoise", "commit", "date"]
-    with open(a.out, "w", newline="") as f:
+              "meanError", "probeNoise", "sets", "commit", "date"]
+    append = a.append and os.path.exists(a.out)
+    with open(a.out, "a" if append else "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=fields)
-        w.writeheader()
+        if not append:
+            w.writeheader()
         for dx in a.dx:
             for corr in a.corrections:
                 for form in (["nonConservative"] if corr == "none" else a.forms):
@@ -130,11 +139,12 @@ def main():
                             shutil.rmtree(case)
                             shutil.copytree(os.path.join(project, "tutorials", "damBreakFoam", a.case), case)
                             r = run(bindir, case, corr, form, shifting, dissipation, dx, a.endTime, a.threads,
-                                    a.plainBelowLambda)
+                                    a.plainBelowLambda, a.sets)
                             shutil.rmtree(case, ignore_errors=True)
                             r.update({"case": a.case, "correction": corr, "form": form, "shifting": shifting,
                                       "dissipation": dissipation, "plainBelowLambda": a.plainBelowLambda, "dx": dx,
                                       "endTime": a.endTime, "threads": a.threads, "commit": commit,
+                                      "sets": " ".join(a.sets),
                                       "date": time.strftime("%Y-%m-%d")})
                             w.writerow(r)
                             f.flush()
