@@ -108,3 +108,15 @@ rc=$?
 grep -q "\[process 0\] --> damBreakFoam FATAL ERROR" "$work/broken/log" && grep -q "0.05/wall_0.vtp" "$work/broken/log" \
     || { tail -n 20 "$work/broken/log"; fail "no error naming process 0 and the file it could not write"; }
 echo "parallelRun: an error on the master ends the run (exit code $rc) with its message"
+
+# A correction with per-pair weights in a conservative form: not served by the halo; an error
+# naming system/sphSchemes, the entry correctedForm and the choices.
+rm -rf "$work/weights" && cp -r "$work/case" "$work/weights" || exit 1
+(cd "$work/weights" && timeout 60 "$mpiexec" -np 2 --oversubscribe "$build/bin/damBreakFoam" -parallel "${set[@]}" \
+    -set "system/sphSchemes:correction={ type dsph; discontinuity { type plane; point (5 0); normal (1 0); } }" -set "system/sphSchemes:correctedTerms=(pressureGradient)" \
+    -set system/sphSchemes:correctedForm=reverse -set system/controlDict:endTime=0.01) > "$work/weights/log" 2>&1
+[ $? = 0 ] && fail "dsph with correctedForm reverse ran in parallel"
+grep -q "sphSchemes" "$work/weights/log" && grep -q "'correctedForm'" "$work/weights/log" \
+    && grep -q "correctedForm nonConservative" "$work/weights/log" \
+    || { tail -n 20 "$work/weights/log"; fail "no error naming system/sphSchemes, correctedForm and the choices"; }
+echo "parallelRun: per-pair weights in a conservative form stop with: $(grep -m1 correctedForm "$work/weights/log")"

@@ -1,8 +1,9 @@
 // Runs under mpirun -np 2 and -np 3: a collapsing water column in a tank, 100 steps of the
 // unchanged solver on each process's owned particles plus their one-radius halo
-// (sph/parallel/DistributedSystem.hpp; the solver exchanges its per-particle results through it), against the same 100 steps on one process. Every owned
-// fluid particle's position, velocity and density must agree to 1e-9 (relative to the field's
-// scale: the neighbour sums run in another order), every particle must be owned exactly once,
+// (sph/parallel/DistributedSystem.hpp; the solver exchanges its per-particle results through
+// it), against the same 100 steps on one process. Every owned fluid particle's position,
+// velocity and density must agree to 1e-9 (relative to the field's scale: the neighbour sums run
+// in another order), every particle must be owned exactly once,
 // and the processes must really share the work (each owns some fluid, the halo is not empty).
 // Two schemes: fpm in the pressure force and the divergence (reverse form: a neighbour's own
 // operator enters the pair) with the Riemann diffusion, and plain SPH with delta-SPH (a

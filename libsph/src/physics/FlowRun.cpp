@@ -183,11 +183,9 @@ template <int Dim>
 void checkParallelSupport(Case& c, const FluidSystem<Dim>& s, bool surfaceTension, const WcsphSolver<Dim>& solver)
 {
     const Dictionary& schemes = c.dict("system/sphSchemes");
-    const Correction& correction = solver.correction();
-    if (correction.usesMatrices() && !correction.providesOperators() && solver.needsNeighbourOperators()) {
-        // The conservative forms read each pair's reverse weight from the neighbour's own list.
+    if (solver.readsReversePairWeights()) {
         schemes.error("correctedForm",
-                      "correction '" + correction.type() + "' builds per-pair weights, and a conservative "
+                      "correction '" + solver.correction().type() + "' builds per-pair weights, and a conservative "
                           "correctedForm reads the reverse pair's weight, which a halo particle has not: not "
                           "yet available in -parallel runs",
                       "correctedForm nonConservative, or a correction with compact operators (cspm "
@@ -250,6 +248,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     // its own plus a halo (sph/parallel/DistributedSystem.hpp).
     const Communicator& comm = Communicator::world();
     std::unique_ptr<DistributedSystem<Dim>> distributed;
+    const Real radius = solver.kernel().support() * solver.h();
     if (comm.size() > 1) {
         const DecompositionSettings d = readDecomposition(c, comm.size());
         checkParallelSupport(c, s, bool(surface), solver);
@@ -257,7 +256,6 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
             s.fluid.resize(0);
             s.wall.resize(0);
         }
-        const Real radius = solver.kernel().support() * solver.h();
         distributed = std::make_unique<DistributedSystem<Dim>>(s, radius + 0.5 * s.dx, d.method, comm,
                                                                d.haloSkin * solver.h(), radius, d.maxImbalance);
         solver.setHalo(distributed.get()); // its layout (owned, then halo) is the distributed system's
@@ -269,7 +267,7 @@ RunSummary runFlow(Case& c, const std::string& application, const SurfaceForceFa
     ctx.startTimeName = time.timeName(s.time);
     ctx.restart = restart;
     ctx.dimension = Dim;
-    RunFunctions<Dim> functions(c, ctx, s, distributed.get(), solver.kernel().support() * solver.h(), comm);
+    RunFunctions<Dim> functions(c, ctx, s, distributed.get(), radius, comm);
     // Every keyword of the files the solver owns must have been read by now.
     c.controlDict().checkUnknownKeys({"application", "libs", "functions"});
     c.dict("system/sphSchemes").checkUnknownKeys({});

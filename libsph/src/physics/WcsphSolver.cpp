@@ -220,7 +220,7 @@ WcsphSolver<Dim>::WcsphSolver(Case& c, FluidSystem<Dim>& system) : s_(system)
     if (settings_.pairData == WcsphSettings::PairStorage::Recomputed) {
         // What reads the stored pair arrays, named where the case selects it.
         const Dictionary& search = c.dict("system/sphSolution").subDict("neighbourSearch");
-        const bool perPairWeights = correction_->usesMatrices() && !correction_->providesOperators();
+        const bool perPairWeights = correction_->buildsPairWeights();
         if (perPairWeights || (shifting_ && shifting_->active())) {
             search.error("pairData",
                          "pairData recomputed: " + std::string(perPairWeights ? "correction '" + correction_->type()
@@ -267,8 +267,7 @@ template <int Dim>
 void WcsphSolver<Dim>::setHalo(const SolverHalo* halo)
 {
     if (halo) {
-        const bool perPairWeights = correction_->usesMatrices() && !correction_->providesOperators();
-        if (perPairWeights && needsNeighbourOperators()) {
+        if (readsReversePairWeights()) {
             throw Error("-parallel: correction '" + correction_->type() + "' builds per-pair weights, and the "
                         "conservative correctedForm reads each pair's reverse weight, from the neighbour's "
                         "list, which a halo particle does not have");
@@ -287,6 +286,12 @@ bool WcsphSolver<Dim>::needsNeighbourOperators() const
     const bool matrices = correction_->usesMatrices();
     return matrices && ((settings_.correctPressureGradient && settings_.form != WcsphSettings::Form::NonConservative)
                         || (settings_.correctDivergence && settings_.form == WcsphSettings::Form::Reverse));
+}
+
+template <int Dim>
+bool WcsphSolver<Dim>::readsReversePairWeights() const
+{
+    return correction_->buildsPairWeights() && needsNeighbourOperators();
 }
 
 template <int Dim>
@@ -309,7 +314,7 @@ PairDataOptions WcsphSolver<Dim>::pairDataOptions(Case& c, bool surfaceTension)
     const Dictionary& schemes = c.dict("system/sphSchemes");
     const auto correction = Correction::New(schemes.subDict("correction"));
     const Dictionary* shifting = schemes.findSubDict("shifting");
-    const bool perPairWeights = correction->usesMatrices() && !correction->providesOperators();
+    const bool perPairWeights = correction->buildsPairWeights();
     if (surfaceTension || perPairWeights || (shifting && ParticleShifting::New(*shifting)->active())) {
         return PairDataOptions::Stored;
     }

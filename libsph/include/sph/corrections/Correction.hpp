@@ -77,6 +77,8 @@ public:
     // on blocks of targets from the threads of a parallel region, each with its own pair data
     // and operators (local::forEachTarget then loops on the calling thread, untimed).
     virtual bool providesOperators() const { return false; }
+    // A matrix correction without a compact form: a solver reads its per-pair weights.
+    bool buildsPairWeights() const { return usesMatrices() && !providesOperators(); }
     virtual bool computeOperators(const PairData<1>&, GradientOperators<1>&) const { return false; }
     virtual bool computeOperators(const PairData<2>&, GradientOperators<2>&) const { return false; }
     virtual bool computeOperators(const PairData<3>&, GradientOperators<3>&) const { return false; }

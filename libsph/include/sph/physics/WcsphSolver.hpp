@@ -248,6 +248,9 @@ public:
     // Whether a pair (i, j) reads j's correction operator or weights, b_ji: the conservative
     // corrected pressure forces, the reverse form's divergence.
     bool needsNeighbourOperators() const;
+    // Whether a pair reads the reverse pair's per-pair weight (a correction without compact
+    // operators in such a form), which a halo particle, without a neighbour list, cannot give.
+    bool readsReversePairWeights() const;
     // Neighbour searches (Verlet list rebuilds) so far.
     std::size_t neighbourRebuilds() const { return rebuilds_; }
 
