@@ -45,13 +45,18 @@ void forPairBlocks(const std::vector<Index>& offsets, std::size_t firstBlock, st
 
 } // namespace wcsph
 
-// The views of target i's pairs (see TargetPairs): the stored arrays ...
+// The views of target i's pairs (see TargetPairs): the stored arrays (without dx, V and gradW
+// when lean_) ...
 template <int Dim>
 inline typename WcsphSolver<Dim>::TargetPairs WcsphSolver<Dim>::storedPairs(std::size_t i) const
 {
     const std::size_t k0 = std::size_t(fluidList_.offsets[i]), k1 = std::size_t(fluidList_.offsets[i + 1]);
+    if (lean_) {
+        return {k0, k1 - k0, fluidList_.neighbours.data() + k0, nullptr, pairs_.W.data() + k0, nullptr, nullptr,
+                gradFactor_.data() + k0};
+    }
     return {k0, k1 - k0, fluidList_.neighbours.data() + k0, pairs_.dx.data() + k0, pairs_.W.data() + k0,
-            pairs_.V.data() + k0, pairs_.gradW.data() + k0};
+            pairs_.V.data() + k0, pairs_.gradW.data() + k0, gradFactor_.data() + k0};
 }
 
 // Target i's Verlet candidates within the kernel radius, in their order: sources into s.j, d_ij
@@ -104,7 +109,7 @@ inline typename WcsphSolver<Dim>::TargetPairs WcsphSolver<Dim>::pairsOf(std::siz
     kernel_->evaluateUniform(n, r, h_, s.W.data(), dWdr);
     for (std::size_t q = 0; q < n; ++q) dWdr[q] = r[q] > 0 ? -dWdr[q] / r[q] : 0.0; // grad W = this d
     for (std::size_t q = 0; q < n; ++q) s.gradW[q] = dWdr[q] * s.dx[q];
-    return {0, n, s.j.data(), s.dx.data(), s.W.data(), s.V.data(), s.gradW.data()};
+    return {0, n, s.j.data(), s.dx.data(), s.W.data(), s.V.data(), s.gradW.data(), dWdr};
 }
 
 } // namespace sph

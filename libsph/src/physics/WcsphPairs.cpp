@@ -114,11 +114,19 @@ void WcsphSolver<Dim>::sizePairs()
         const std::size_t np = std::size_t(offsets[nt]);
         fluidList_.neighbours.resize(np);
         pairs_.list = &fluidList_;
-        pairs_.self.resize(nt);
-        pairs_.dx.resize(np);
         pairs_.W.resize(np);
-        pairs_.V.resize(np);
-        pairs_.gradW.resize(np);
+        gradFactor_.resize(np);
+        if (lean_) { // (their memory back to the system)
+            std::vector<Index>().swap(pairs_.self);
+            std::vector<Vec<Dim>>().swap(pairs_.dx);
+            std::vector<Real>().swap(pairs_.V);
+            std::vector<Vec<Dim>>().swap(pairs_.gradW);
+        } else {
+            pairs_.self.resize(nt);
+            pairs_.dx.resize(np);
+            pairs_.V.resize(np);
+            pairs_.gradW.resize(np);
+        }
     }
     // The moment sums for a matrix correction, and for shifting's free-surface test (stored);
     // recomputing, the fill builds the operators from each block's sums.
@@ -148,14 +156,31 @@ void WcsphSolver<Dim>::fillPairsPass(std::size_t firstBlock, std::size_t blocks)
     // (Writing straight into the pair arrays, with a branch on the distance: gathering each
     // target's candidates without one first, as pairsOf does, was 10% slower on 2 threads, where
     // this pass waits on memory.)
+    // Lean (lean_), the block's d, V and grad W live only as long as the block too: the rate
+    // passes form them again from the positions and volumes.
     const Real radius2 = radius_ * radius_;
     const auto& offsets = fluidList_.offsets;
+    const bool lean = lean_;
+    std::vector<Vec<Dim>> blockDx, blockGradW;
+    std::vector<Real> blockV;
     forPairBlocks(offsets, firstBlock, blocks,
                   [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1, std::vector<Real>& r,
                       std::vector<Real>& dWdr) {
+        // Pair kk's d, V and grad W at [kk - k0].
+        Vec<Dim>* dx = pairs_.dx.data() + k0;
+        Real* V = pairs_.V.data() + k0;
+        Vec<Dim>* gradW = pairs_.gradW.data() + k0;
+        if (lean) {
+            blockDx.resize(k1 - k0);
+            blockGradW.resize(k1 - k0);
+            blockV.resize(k1 - k0);
+            dx = blockDx.data();
+            V = blockV.data();
+            gradW = blockGradW.data();
+        }
         for (std::size_t ii = i0; ii < i1; ++ii) {
             const Vec<Dim> xi = x_[ii];
-            pairs_.self[ii] = -1;
+            if (!lean) pairs_.self[ii] = -1;
             std::size_t kk = std::size_t(offsets[ii]);
             for (Index c = verletFluid_.offsets[ii]; c < verletFluid_.offsets[ii + 1]; ++c) {
                 const std::int32_t jj = verletFluid_.neighbours[std::size_t(c)];
@@ -164,20 +189,27 @@ void WcsphSolver<Dim>::fillPairsPass(std::size_t firstBlock, std::size_t blocks)
                 const Real r2 = d.squaredNorm();
                 if (!(r2 < radius2)) continue;
                 fluidList_.neighbours[kk] = jj;
-                pairs_.dx[kk] = d;
-                pairs_.V[kk] = vol_[j];
+                dx[kk - k0] = d;
+                V[kk - k0] = vol_[j];
                 r[kk - k0] = std::sqrt(r2);
-                if (j == ii) pairs_.self[ii] = Index(kk);
+                if (!lean && j == ii) pairs_.self[ii] = Index(kk);
                 ++kk;
             }
         }
         kernel_->evaluateUniform(k1 - k0, r.data(), h_, pairs_.W.data() + k0, dWdr.data());
         for (std::size_t kk = k0; kk < k1; ++kk) {
             const Real rk = r[kk - k0];
-            pairs_.gradW[kk] = rk > 0 ? Vec<Dim>((-dWdr[kk - k0] / rk) * pairs_.dx[kk]) : Vec<Dim>::Zero();
+            const Real g = rk > 0 ? -dWdr[kk - k0] / rk : 0.0;
+            gradFactor_[kk] = g;
+            gradW[kk - k0] = g * dx[kk - k0];
         }
         PairMoments<Dim>* const moments = pairs_.moments.empty() ? nullptr : pairs_.moments.data();
-        for (std::size_t ii = i0; ii < i1; ++ii) targetSums(ii, storedPairs(ii), moments ? moments + ii : nullptr);
+        for (std::size_t ii = i0; ii < i1; ++ii) {
+            const std::size_t a = std::size_t(offsets[ii]), n = std::size_t(offsets[ii + 1]) - a;
+            const TargetPairs tp{a, n, fluidList_.neighbours.data() + a, dx + (a - k0), pairs_.W.data() + a,
+                                 V + (a - k0), gradW + (a - k0), gradFactor_.data() + a};
+            targetSums(ii, tp, moments ? moments + ii : nullptr);
+        }
     });
 }
 

@@ -80,14 +80,14 @@ void WcsphSolver<Dim>::continuity(std::size_t first, std::size_t count, const Ve
 // b_ji, the gradient weight of the reverse pair (target j, source i) of pair k = (i, j), j fluid:
 // from j's operator and the pair terms seen from j (grad_j W_ji = -grad_i W_ij, d_ji = -d_ij).
 template <int Dim>
-inline Vec<Dim> WcsphSolver<Dim>::reverseWeight(const TargetPairs& tp, std::size_t q, std::size_t i,
-                                                std::size_t j) const
+inline Vec<Dim> WcsphSolver<Dim>::reverseWeight(std::size_t pair, std::size_t i, std::size_t j, Real W,
+                                                const Vec<Dim>& gradW, const Vec<Dim>& d) const
 {
     if (operators_) {
         const Real Vi = m_[i] / rho_[i];
-        return ops_.G[j] * GradientOperators<Dim>::terms(tp.W[q], Vi, -tp.gradW[q], -tp.dx[q]);
+        return ops_.G[j] * GradientOperators<Dim>::terms(W, Vi, -gradW, -d);
     }
-    return weights_.b[std::size_t(reverse_[tp.first + q])];
+    return weights_.b[std::size_t(reverse_[pair])];
 }
 
 template <int Dim>
@@ -100,10 +100,11 @@ int WcsphSolver<Dim>::gradientMode(bool correctedTerm) const
 // The gradient weight of pair q of a target: the correction's b_k, or plain SPH V_j grad_i W_ij.
 template <int Dim>
 template <int Grad>
-inline Vec<Dim> WcsphSolver<Dim>::gradientWeight(const TargetPairs& tp, std::size_t q) const
+inline Vec<Dim> WcsphSolver<Dim>::gradientWeight(const TargetPairs& tp, std::size_t q, Real Vj,
+                                                 const Vec<Dim>& gradW) const
 {
     if constexpr (Grad == PairWeights) return weights_.b[tp.first + q];
-    else return tp.V[q] * tp.gradW[q];
+    else return Vj * gradW;
 }
 
 template <int Dim>
@@ -117,6 +118,8 @@ void WcsphSolver<Dim>::momentumPass(std::size_t first, std::size_t count)
     // store can change, so the compiler keeps them in registers (member vectors are reloaded
     // through `this`).
     const Vec<Dim>* const wallVisc = s_.wall.velocity.data();
+    const Vec<Dim>* const x = x_.data();
+    const Real* const vol = vol_.data();
     const Real h = h_, eta2 = 0.01 * h_ * h_;
     // The laminar term's guard against r -> 0 only: x.grad W / r^2 = W'(r) / r stays finite for the
     // kernels here. Morris's 0.01 h^2 lowers the viscosity by about 1.5% at h = 2 dx, at every
@@ -153,7 +156,7 @@ void WcsphSolver<Dim>::momentumPass(std::size_t first, std::size_t count)
     for (std::size_t ii = first; ii < first + count; ++ii) {
         const Real rhoi = rho_[ii], pi = p_[ii];
         const Real pOverRho2 = pOverRho2_[ii];
-        const Vec<Dim> vi = v_[ii];
+        const Vec<Dim> vi = v_[ii], xi = x[ii];
         Vec<Dim> a = Vec<Dim>::Zero(), gradP = Vec<Dim>::Zero(), gradRho = Vec<Dim>::Zero();
         Vec<Dim> fromNeighbours = Vec<Dim>::Zero(); // conservative forms: sum_j q_ij V_j b_ji
         typename Ops::Sums sumRho = Ops::Sums::Zero(), sumP = Ops::Sums::Zero();
@@ -161,24 +164,27 @@ void WcsphSolver<Dim>::momentumPass(std::size_t first, std::size_t count)
         for (std::size_t kk = 0; kk < tp.count; ++kk) {
             const std::size_t j = std::size_t(tp.j[kk]);
             if (j == ii) continue;
-            const Vec<Dim> gw = tp.gradW[kk];
+            const Vec<Dim> d = image(x[j] - xi); // x_j - x_i, as the fill formed it
+            const Vec<Dim> gw = tp.gradFactor[kk] * d;
             const Real rhoj = rho_[j], mj = m_[j];
             // delta-SPH's renormalised density gradient, sum_j B_ij (rho_j - rho_i).
             if constexpr (DensityGradient) {
-                if constexpr (Grad == Operators) addSums(sumRho, rhoj - rhoi, tp.W[kk] * tp.V[kk], tp.V[kk] * gw, tp.dx[kk]);
-                else gradRho += (rhoj - rhoi) * gradientWeight<Grad>(tp, kk);
+                if constexpr (Grad == Operators) addSums(sumRho, rhoj - rhoi, tp.W[kk] * vol[j], vol[j] * gw, d);
+                else gradRho += (rhoj - rhoi) * gradientWeight<Grad>(tp, kk, vol[j], gw);
             }
             if (conservativeP) {
                 const bool wall = Walls && j >= nf;
                 const Real c = wall ? pi + p_[j] : reverseForm ? p_[j] : pi;
-                if (operatorP) addSums(sumP, c, tp.W[kk] * tp.V[kk], tp.V[kk] * gw, tp.dx[kk]);
+                if (operatorP) addSums(sumP, c, tp.W[kk] * vol[j], vol[j] * gw, d);
                 else gradP += c * weights_.b[tp.first + kk];
-                if (!wall) fromNeighbours += ((reverseForm ? pi : p_[j]) * tp.V[kk]) * reverseWeight(tp, kk, ii, j);
-            } else if (operatorP) addSums(sumP, p_[j] - pi, tp.W[kk] * tp.V[kk], tp.V[kk] * gw, tp.dx[kk]);
+                if (!wall) {
+                    fromNeighbours += ((reverseForm ? pi : p_[j]) * vol[j])
+                                      * reverseWeight(tp.first + kk, ii, j, tp.W[kk], gw, d);
+                }
+            } else if (operatorP) addSums(sumP, p_[j] - pi, tp.W[kk] * vol[j], vol[j] * gw, d);
             else if (correctedP) gradP += (p_[j] - pi) * weights_.b[tp.first + kk];
             else a -= (mj * (pOverRho2 + pOverRho2_[j])) * gw;
             if constexpr (Artificial || Laminar) {
-                const Vec<Dim> d = tp.dx[kk]; // x_j - x_i
                 Vec<Dim> vj = v_[j];
                 if constexpr (Walls) {
                     if (j >= nf) vj = wallVisc[j - nf];
@@ -244,6 +250,8 @@ void WcsphSolver<Dim>::continuityPass(std::size_t first, std::size_t count, cons
     const std::size_t nf = f.size();
     // Locals, as in momentumPass (delta-SPH's density gradient; the pairs through TargetPairs).
     const Vec<Dim>* const gradRho = gradRho_.data();
+    const Vec<Dim>* const x = x_.data();
+    const Real* const vol = vol_.data();
     const Real eta2 = 0.01 * h_ * h_;
     const Real diffusionCoefficient = settings_.delta * h_ * eos_->c0();
     const bool deltaSph = settings_.diffusion == WcsphSettings::Diffusion::DeltaSph;
@@ -259,27 +267,30 @@ void WcsphSolver<Dim>::continuityPass(std::size_t first, std::size_t count, cons
     for (std::size_t ii = first; ii < first + count; ++ii) {
         const Real rhoi = rho_[ii];
         const Real Vi = vol_[ii];
-        const Vec<Dim> vi = v[ii];
+        const Vec<Dim> vi = v[ii], xi = x[ii];
         Real divV = 0.0, diffusion = 0.0;
         SumsOfVelocity sumV = SumsOfVelocity::Zero(); // operators: the pair sums of each v component
         const TargetPairs tp = pairsOf(ii, scratch);
         for (std::size_t kk = 0; kk < tp.count; ++kk) {
             const std::size_t j = std::size_t(tp.j[kk]);
             if (j == ii) continue;
+            const Vec<Dim> d = image(x[j] - xi); // x_j - x_i, as the fill formed it
+            const Vec<Dim> gw = tp.gradFactor[kk] * d;
+            const Real Vj = vol[j];
             Vec<Dim> vj = v[j];
             if constexpr (Walls && Grad != Plain) {
                 if (j >= nf) vj = wallSlip_[j - nf];
             }
             if (reverse && (!Walls || j < nf)) {
-                divV -= (tp.V[kk] / Vi) * reverseWeight(tp, kk, ii, j).dot(vj - vi);
+                divV -= (Vj / Vi) * reverseWeight(tp.first + kk, ii, j, tp.W[kk], gw, d).dot(vj - vi);
             } else if constexpr (Grad == Operators) {
                 const Vec<Dim> dv = vj - vi;
-                const Real wv = tp.W[kk] * tp.V[kk];
+                const Real wv = tp.W[kk] * Vj;
                 sumV.row(0) += wv * dv.transpose();
-                sumV.template middleRows<Dim>(1).noalias() += (tp.V[kk] * tp.gradW[kk]) * dv.transpose();
-                if (momentSums_) sumV.template bottomRows<Dim>().noalias() += (wv * tp.dx[kk]) * dv.transpose();
+                sumV.template middleRows<Dim>(1).noalias() += (Vj * gw) * dv.transpose();
+                if (momentSums_) sumV.template bottomRows<Dim>().noalias() += (wv * d) * dv.transpose();
             } else {
-                divV += gradientWeight<Grad>(tp, kk).dot(vj - vi);
+                divV += gradientWeight<Grad>(tp, kk, Vj, gw).dot(vj - vi);
             }
             if constexpr (Diffusion) {
                 if (riemann) {
@@ -290,14 +301,12 @@ void WcsphSolver<Dim>::continuityPass(std::size_t first, std::size_t count, cons
                     // their extrapolated pressure carries the hydrostatic gradient, so a particle
                     // at rest on the floor sees no difference to diffuse (fluid pairs alone took
                     // one next to the floor below 0.7 rho0 at a surge front, dx 0.01).
-                    const Vec<Dim> d = tp.dx[kk];
-                    const Real eGradW = d.dot(tp.gradW[kk]) / std::sqrt(d.squaredNorm());
-                    diffusion -= tp.V[kk] * (p_[ii] - p_[j]) * eGradW / (0.5 * (rhoi + rho_[j]) * c0);
+                    const Real eGradW = d.dot(gw) / std::sqrt(d.squaredNorm());
+                    diffusion -= Vj * (p_[ii] - p_[j]) * eGradW / (0.5 * (rhoi + rho_[j]) * c0);
                 } else if (!Walls || j < nf) { // density diffusion between fluid particles only
-                    const Vec<Dim> d = tp.dx[kk];
                     Vec<Dim> psi = (2.0 * (rho_[j] - rhoi) / (d.squaredNorm() + eta2)) * d;
                     if (deltaSph) psi -= gradRho[ii] + gradRho[j];
-                    diffusion += tp.V[kk] * psi.dot(tp.gradW[kk]);
+                    diffusion += Vj * psi.dot(gw);
                 }
             }
         }

@@ -488,9 +488,11 @@ void WcsphSolver<Dim>::beginPrepare()
         // The stored arrays' memory goes back to the system.
         fluidList_ = NeighbourList{};
         pairs_ = PairData<Dim>{};
+        gradFactor_ = std::vector<Real>{};
     }
     recompute_ = recompute;
-    pairs_.momentsOnly = recompute_;
+    lean_ = !recompute_ && canRecompute();
+    pairs_.momentsOnly = recompute_ || lean_;
     if (!recompute_) {
         fluidList_.offsets.resize(nt_ + 1);
         fluidList_.offsets[0] = 0;

@@ -73,11 +73,13 @@
 // select are not in its loop.
 //
 // Pair data (system/sphSolution neighbourSearch pairData): the fill pass stores each pair's
-// d_ij, W_ij, grad W_ij and V_j (64 bytes a pair in 3D, ~80 pairs a particle) for the momentum
-// and continuity passes, or they recompute them from the Verlet list a target at a time
-// (`recomputed`; the fill then builds the correction's operators a block at a time, and no
-// per-particle moments are kept). The numbers are the same to the bit; recomputing needs a
-// fifth of the memory in 3D and costs more time per step (benchmarks/pairData.csv). `auto`
+// source j, W_ij and gradient factor -W'(r)/r (20 bytes a pair, ~80 pairs a particle in 3D; the
+// passes form d_ij and grad W_ij again from the positions, and read V_j from the sources), and
+// d_ij, grad W_ij and V_j as well (68 bytes a pair in 3D) only where shifting, surface tension or
+// a correction's per-pair weights read them; or the passes recompute it all from the Verlet
+// list a target at a time (`recomputed`; the fill then builds the correction's operators a block
+// at a time, and no per-particle moments are kept). The numbers are the same to the bit either
+// way; recomputing needs less memory and costs more time per step (benchmarks/pairData.csv). `auto`
 // stores unless the stored data would take over half the available memory (runFlow's check).
 // Shifting, surface tension and corrections without compact operators read stored pairs.
 #include "sph/case/Case.hpp"
@@ -298,6 +300,10 @@ private:
     // One target's pairs as the pair loops read them (sources j, d_ij = x_j - x_i, W_ij, V_j,
     // grad_i W_ij): views of the stored arrays from pair index `first` on, or of the calling
     // thread's scratch arrays, where pairsOf has just recomputed them (pairData recomputed).
+    // The rate passes read only j, W and the gradient factor g (grad_i W_ij = g d_ij): they form
+    // d_ij from the source positions and take V_j from the source volumes, the same expressions
+    // as the fill's, so the numbers are the same to the bit with 20 bytes a pair read instead of
+    // 68 in 3D. dx, V and gradW are the fill's sums' (and, stored in full, the other readers').
     struct TargetPairs {
         std::size_t first = 0, count = 0;
         const std::int32_t* j = nullptr;
@@ -305,6 +311,7 @@ private:
         const Real* W = nullptr;
         const Real* V = nullptr;
         const Vec<Dim>* gradW = nullptr;
+        const Real* gradFactor = nullptr;
     };
     struct PairScratch {
         std::vector<std::int32_t> j;
@@ -317,7 +324,7 @@ private:
     void targetSums(std::size_t i, const TargetPairs& tp, PairMoments<Dim>* moments); // the fill's sums of one target
     bool canRecompute() const; // no per-pair weights, shifting or surface tension read stored pairs
     template <int Grad>
-    Vec<Dim> gradientWeight(const TargetPairs& tp, std::size_t q) const;
+    Vec<Dim> gradientWeight(const TargetPairs& tp, std::size_t q, Real Vj, const Vec<Dim>& gradW) const;
     int gradientMode(bool correctedTerm) const;
     bool densityGradientTerm() const; // delta-SPH's diffusion: the momentum pass forms grad rho
     bool needsIndicators() const;     // Marrone's indicator for plainAtFreeSurface or shifting
@@ -328,7 +335,9 @@ private:
     void rebuildNeighbours();
     void buildReversePairs();
     void plainAtFreeSurface();
-    Vec<Dim> reverseWeight(const TargetPairs& tp, std::size_t q, std::size_t i, std::size_t j) const;
+    // b_ji of pair `pair` = (i, j) with W_ij, grad_i W_ij and d_ij.
+    Vec<Dim> reverseWeight(std::size_t pair, std::size_t i, std::size_t j, Real W, const Vec<Dim>& gradW,
+                           const Vec<Dim>& d) const;
     bool shiftingActive() const { return shifting_ && shifting_->active(); }
     bool viscosityRenormalised() const { return settings_.correctViscosity && settings_.mu > 0; }
     // The pair displacement x_j - x_i as the pair sees it: the minimum image across periodic axes.
@@ -350,6 +359,9 @@ private:
     bool operators_ = false; // corrected_ through ops_ rather than weights_
     bool momentSums_ = false; // some operator reads the moment sums (KGF): accumulate them
     bool recompute_ = false;  // pairData recomputed in this step (see WcsphSettings::pairData)
+    // pairData stored, and nothing but the rate passes reads the pairs (canRecompute()): only j,
+    // W and the gradient factor are stored; the correction builds its operators from the moments.
+    bool lean_ = false;
     bool autoRecompute_ = false; // pairData auto's choice (setAutoRecompute)
     bool secondMoments_ = true;  // the correction reads PairMoments::sumWVdd
     std::size_t recomputedPairs_ = 0; // the fill's pair count when recomputing
@@ -381,6 +393,7 @@ private:
     std::vector<Real> vol_;       // V = m / rho of each source, for the pair loops
     std::vector<Real> pOverRho2_; // p / rho^2 of each source (plain SPH's pressure force)
     PairData<Dim> pairs_;
+    std::vector<Real> gradFactor_; // per stored pair: -W'(r) / r (0 at r = 0), grad_i W_ij = it d_ij
     Weights<Dim> weights_;
     GradientOperators<Dim> ops_;
     std::vector<Real> indicator_; // Marrone's free-surface indicator of each fluid particle
