@@ -6,6 +6,7 @@ option(SPH_WITH_OPENMP "Build with OpenMP threads" ON)
 option(SPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SPH_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(SPH_WITH_MPI "Build with MPI, for -parallel runs (libopenmpi-dev), when it is found" ON)
+option(SPH_NATIVE "Compile for the building machine's processor (-march=native): wider vectors" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -41,6 +41,26 @@ target_compile_options(sph PRIVATE -Wall -Wextra)
 # instruction alone, without a branch to the library call for negative arguments, and loops of
 # square roots vectorise. Results are the same to the bit (sqrt is correctly rounded either way).
 target_compile_options(sph PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
+# No floating-point traps (libsph never enables or tests the exception flags): the compiler may
+# then evaluate both sides of a select, so loops with one, such as the kernels' batched
+# evaluation of their piecewise shapes, vectorise. Results are the same to the bit.
+target_compile_options(sph PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-trapping-math>)
+# SPH_NATIVE: the instructions of the building machine's processor (AVX2 and FMA where it has
+# them; 10% more particle-steps a second in the 3D tank, doc/performance.md). Public, so that
+# whatever links libsph (the applications, tests, plugins through find_package) sees Eigen's
+# types with the same alignment. No fused multiply-adds: every pass that forms the same expression
+# gets the same bits (stored and recomputed pair data agree to the bit), as without the option;
+# the binaries run only on processors with the same instructions.
+if(SPH_NATIVE)
+    include(CheckCXXCompilerFlag)
+    check_cxx_compiler_flag(-march=native SPH_COMPILER_HAS_MARCH_NATIVE)
+    if(SPH_COMPILER_HAS_MARCH_NATIVE)
+        # (Without AVX-512: GCC 12's headers warn through Eigen's AVX-512 kernels.)
+        target_compile_options(sph PUBLIC -march=native -mno-avx512f -ffp-contract=off)
+    else()
+        message(STATUS "SPH_NATIVE: the compiler does not take -march=native; building for the generic processor")
+    endif()
+endif()
 
 # ---- install and export: find_package(sph) for out-of-tree plugins -------------------------
 include(CMakePackageConfigHelpers)

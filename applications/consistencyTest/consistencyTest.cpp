@@ -86,14 +86,19 @@ struct Discontinuity {
         auto d = std::make_shared<Dictionary>(dict->fileName(), parentPath + "/discontinuity",
                                               entry->location);
         Vec3 n = plane.normal, p = plane.point;
-        const Real nIn = n.head(dim).norm();
+        // n's part in the subspace, n' (fixed-size: GCC 12 warns through Eigen's AVX loads on a
+        // run-time head() of a 3-vector).
+        Vec3 inSubspace = Vec3::Zero();
+        for (int k = 0; k < dim; ++k) inSubspace[k] = n[k];
+        const Real nIn = inSubspace.norm();
         if (!(nIn > 0.0)) {
             dict->error("normal", "The discontinuity does not cut a " + std::to_string(dim)
                                       + "D distribution: its normal has no component in it");
         }
-        if (n.tail(3 - dim).norm() > 0.0) {
+        if ((n - inSubspace).squaredNorm() > 0.0) {
             // The plane meets the subspace in n' . x' = n . p: its point nearest the origin.
-            p.head(dim) = n.head(dim) * (n.dot(p) / (nIn * nIn));
+            const Real s = n.dot(p) / (nIn * nIn);
+            for (int k = 0; k < dim; ++k) p[k] = n[k] * s;
         }
         for (const auto& key : dict->keys()) {
             const Entry& e = *dict->findEntry(key);

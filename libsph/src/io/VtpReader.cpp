@@ -295,7 +295,7 @@ private:
         in_.seekg(at);
         in_.read(reinterpret_cast<char*>(b), headerSize_);
         if (!in_) fail(label + " is truncated");
-        if (swap_) std::reverse(b, b + headerSize_);
+        if (swap_) std::reverse(b, b + (headerSize_ == 4 ? 4 : 8)); // (a bound the compiler sees)
         std::uint64_t v = 0;
         if (headerSize_ == 4) {
             std::uint32_t v32;

@@ -14,17 +14,18 @@ struct CubicSplineShape {
     {
         return dim == 1 ? 1.0 : dim == 2 ? 15.0 / (7.0 * Kernel::pi) : 3.0 / (2.0 * Kernel::pi);
     }
+    // Both pieces, then a select: no branch to mispredict in a batched loop.
     static Real w(Real q, int /*dim*/)
     {
-        if (q < 1.0) return 2.0 / 3.0 - q * q + 0.5 * q * q * q;
         const Real a = 2.0 - q;
-        return a * a * a / 6.0;
+        const Real inner = 2.0 / 3.0 - q * q + 0.5 * q * q * q, outer = a * a * a / 6.0;
+        return q < 1.0 ? inner : outer;
     }
     static Real dwdq(Real q, int /*dim*/)
     {
-        if (q < 1.0) return q * (1.5 * q - 2.0);
         const Real a = 2.0 - q;
-        return -0.5 * a * a;
+        const Real inner = q * (1.5 * q - 2.0), outer = -0.5 * a * a;
+        return q < 1.0 ? inner : outer;
     }
 };
 

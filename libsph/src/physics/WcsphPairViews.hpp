@@ -50,11 +50,12 @@ void forPairBlocks(const std::vector<Index>& offsets, std::size_t firstBlock, st
 template <int Dim>
 inline typename WcsphSolver<Dim>::TargetPairs WcsphSolver<Dim>::storedPairs(std::size_t i) const
 {
-    const std::size_t k0 = std::size_t(fluidList_.offsets[i]), k1 = std::size_t(fluidList_.offsets[i + 1]);
     if (lean_) {
+        const std::size_t k0 = std::size_t(pairBegin_[i]), k1 = std::size_t(pairEnd_[i]);
         return {k0, k1 - k0, fluidList_.neighbours.data() + k0, nullptr, pairs_.W.data() + k0, nullptr, nullptr,
                 gradFactor_.data() + k0};
     }
+    const std::size_t k0 = std::size_t(fluidList_.offsets[i]), k1 = std::size_t(fluidList_.offsets[i + 1]);
     return {k0, k1 - k0, fluidList_.neighbours.data() + k0, pairs_.dx.data() + k0, pairs_.W.data() + k0,
             pairs_.V.data() + k0, pairs_.gradW.data() + k0, gradFactor_.data() + k0};
 }

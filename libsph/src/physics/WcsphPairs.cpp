@@ -40,8 +40,9 @@ void WcsphSolver<Dim>::preparePasses()
         fillBalance_.share(nt_, [&](std::size_t first, std::size_t count) { fillTargets(first, count); });
         return;
     }
-    // (No barrier: the count reads only the positions.)
-    countBalance_.share(nt_, [&](std::size_t first, std::size_t count) { countPairsPass(first, count); });
+    // (No barrier: the count reads only the positions.) Lean, the fill needs no count: each block
+    // of targets keeps its pairs in the block's share of the Verlet list's slots.
+    if (!lean_) countBalance_.share(nt_, [&](std::size_t first, std::size_t count) { countPairsPass(first, count); });
 #pragma omp barrier // every target's count, and the walls' sources for the fill's volumes
     if (halo_) {
 #pragma omp master
@@ -49,7 +50,7 @@ void WcsphSolver<Dim>::preparePasses()
     }
 #pragma omp single
     sizePairs();
-    fillBalance_.share(pairBlocks(fluidList_.offsets),
+    fillBalance_.share(pairBlocks(verletFluid_.offsets),
                        [&](std::size_t first, std::size_t count) { fillPairsPass(first, count); });
 }
 
@@ -105,13 +106,18 @@ void WcsphSolver<Dim>::sizePairs()
     // One thread, between the count and the fill: the prefix sum of the counts (serial, in
     // index order) and the sizes of the pair arrays.
     const std::size_t nf = s_.fluid.size(), nt = nt_;
-    if (recompute_) {
-        recomputedPairs_ = 0;
-    } else {
+    countedPairs_ = 0;
+    if (!recompute_) {
         pairs_.h.resize(nt, h_);
         auto& offsets = fluidList_.offsets;
-        for (std::size_t i = 0; i < nt; ++i) offsets[i + 1] += offsets[i];
-        const std::size_t np = std::size_t(offsets[nt]);
+        if (!lean_) {
+            for (std::size_t i = 0; i < nt; ++i) offsets[i + 1] += offsets[i];
+        } else {
+            pairBegin_.resize(nt);
+            pairEnd_.resize(nt);
+        }
+        // Lean: as many slots as Verlet candidates (target i's pairs from pairBegin_[i] on).
+        const std::size_t np = lean_ ? verletFluid_.pairs() : std::size_t(offsets[nt]);
         fluidList_.neighbours.resize(np);
         pairs_.list = &fluidList_;
         pairs_.W.resize(np);
@@ -158,11 +164,14 @@ void WcsphSolver<Dim>::fillPairsPass(std::size_t firstBlock, std::size_t blocks)
     // this pass waits on memory.)
     // Lean (lean_), the block's d, V and grad W live only as long as the block too: the rate
     // passes form them again from the positions and volumes.
+    // Lean, the block's pairs go to the first slots of its Verlet candidates' range, each
+    // target's from pairBegin_ to pairEnd_, and no count pass is needed to place them.
     const Real radius2 = radius_ * radius_;
-    const auto& offsets = fluidList_.offsets;
     const bool lean = lean_;
+    const auto& offsets = lean ? verletFluid_.offsets : fluidList_.offsets;
     std::vector<Vec<Dim>> blockDx, blockGradW;
     std::vector<Real> blockV;
+    std::size_t counted = 0;
     forPairBlocks(offsets, firstBlock, blocks,
                   [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1, std::vector<Real>& r,
                       std::vector<Real>& dWdr) {
@@ -178,10 +187,11 @@ void WcsphSolver<Dim>::fillPairsPass(std::size_t firstBlock, std::size_t blocks)
             V = blockV.data();
             gradW = blockGradW.data();
         }
+        std::size_t kk = k0;
         for (std::size_t ii = i0; ii < i1; ++ii) {
             const Vec<Dim> xi = x_[ii];
             if (!lean) pairs_.self[ii] = -1;
-            std::size_t kk = std::size_t(offsets[ii]);
+            if (lean) pairBegin_[ii] = Index(kk);
             for (Index c = verletFluid_.offsets[ii]; c < verletFluid_.offsets[ii + 1]; ++c) {
                 const std::int32_t jj = verletFluid_.neighbours[std::size_t(c)];
                 const std::size_t j = std::size_t(jj);
@@ -195,9 +205,12 @@ void WcsphSolver<Dim>::fillPairsPass(std::size_t firstBlock, std::size_t blocks)
                 if (!lean && j == ii) pairs_.self[ii] = Index(kk);
                 ++kk;
             }
+            if (lean) pairEnd_[ii] = Index(kk);
         }
-        kernel_->evaluateUniform(k1 - k0, r.data(), h_, pairs_.W.data() + k0, dWdr.data());
-        for (std::size_t kk = k0; kk < k1; ++kk) {
+        const std::size_t kEnd = kk; // k1, unless lean
+        counted += kEnd - k0;
+        kernel_->evaluateUniform(kEnd - k0, r.data(), h_, pairs_.W.data() + k0, dWdr.data());
+        for (std::size_t kk = k0; kk < kEnd; ++kk) {
             const Real rk = r[kk - k0];
             const Real g = rk > 0 ? -dWdr[kk - k0] / rk : 0.0;
             gradFactor_[kk] = g;
@@ -205,12 +218,15 @@ void WcsphSolver<Dim>::fillPairsPass(std::size_t firstBlock, std::size_t blocks)
         }
         PairMoments<Dim>* const moments = pairs_.moments.empty() ? nullptr : pairs_.moments.data();
         for (std::size_t ii = i0; ii < i1; ++ii) {
-            const std::size_t a = std::size_t(offsets[ii]), n = std::size_t(offsets[ii + 1]) - a;
+            const std::size_t a = std::size_t(lean ? pairBegin_[ii] : offsets[ii]);
+            const std::size_t n = std::size_t(lean ? pairEnd_[ii] : offsets[ii + 1]) - a;
             const TargetPairs tp{a, n, fluidList_.neighbours.data() + a, dx + (a - k0), pairs_.W.data() + a,
                                  V + (a - k0), gradW + (a - k0), gradFactor_.data() + a};
             targetSums(ii, tp, moments ? moments + ii : nullptr);
         }
     });
+#pragma omp atomic
+    countedPairs_ += counted;
 }
 
 template <int Dim>
@@ -240,7 +256,7 @@ void WcsphSolver<Dim>::fillTargets(std::size_t first, std::size_t count)
         fallbacks += blockOps.fallbacks;
     }
 #pragma omp atomic
-    recomputedPairs_ += pairs;
+    countedPairs_ += pairs;
 #pragma omp atomic
     ops_.fallbacks += fallbacks;
 }

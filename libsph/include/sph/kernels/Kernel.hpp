@@ -106,7 +106,25 @@ public:
     {
         const int d = dim();
         const Real invH = 1.0 / h, invHd = invHPow(invH), cut = Shape::support * h;
-        for (std::size_t k = 0; k < n; ++k) evaluatePair(k, r, invH, invHd, cut, d, W, dWdr);
+        if (!W || !dWdr) {
+            for (std::size_t k = 0; k < n; ++k) evaluatePair(k, r, invH, invHd, cut, d, W, dWdr);
+            return;
+        }
+        // Both, the flow solvers' call: one loop without branches, which the compiler vectorises
+        // (the shapes' pieces are selects; locals and restrict pointers, so that no store can
+        // change alpha_ or r). The arithmetic is evaluatePair's, to the bit.
+        const Real alpha = alpha_;
+        const Real* __restrict rr = r;
+        Real* __restrict w = W;
+        Real* __restrict dw = dWdr;
+        for (std::size_t k = 0; k < n; ++k) {
+            const Real q = rr[k] * invH;
+            const bool inside = (rr[k] < cut) & (q < Shape::support);
+            const Real wq = alpha * Shape::w(q, d) * invHd;
+            const Real dq = alpha * Shape::dwdq(q, d) * invHd * invH;
+            w[k] = inside ? wq : 0.0;
+            dw[k] = inside ? dq : 0.0;
+        }
     }
 
 private:

@@ -223,7 +223,7 @@ public:
     void setAutoRecompute(bool recompute) { autoRecompute_ = recompute; }
 
     // Particle interactions of the last evaluation (fluid-target pairs).
-    std::size_t pairs() const { return recompute_ ? recomputedPairs_ : fluidList_.pairs(); }
+    std::size_t pairs() const { return recompute_ || lean_ ? countedPairs_ : fluidList_.pairs(); }
     // Whether the pair loops recompute the pair data (neighbourSearch pairData) in this run.
     bool recomputesPairs() const { return recompute_; }
 
@@ -364,7 +364,7 @@ private:
     bool lean_ = false;
     bool autoRecompute_ = false; // pairData auto's choice (setAutoRecompute)
     bool secondMoments_ = true;  // the correction reads PairMoments::sumWVdd
-    std::size_t recomputedPairs_ = 0; // the fill's pair count when recomputing
+    std::size_t countedPairs_ = 0; // the fill's pair count when recomputing or lean
 
     // Work arrays, reused every step (sources = fluid then wall particles).
     // Verlet lists: candidates within radius + skin at the last search (fluid targets: fluid and
@@ -394,6 +394,7 @@ private:
     std::vector<Real> pOverRho2_; // p / rho^2 of each source (plain SPH's pressure force)
     PairData<Dim> pairs_;
     std::vector<Real> gradFactor_; // per stored pair: -W'(r) / r (0 at r = 0), grad_i W_ij = it d_ij
+    std::vector<Index> pairBegin_, pairEnd_; // lean: target i's stored pairs (slots of its Verlet block)
     Weights<Dim> weights_;
     GradientOperators<Dim> ops_;
     std::vector<Real> indicator_; // Marrone's free-surface indicator of each fluid particle
