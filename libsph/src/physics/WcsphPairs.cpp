@@ -275,6 +275,31 @@ void WcsphSolver<Dim>::targetSums(std::size_t ii, const TargetPairs& tp, PairMom
             sum += tp.W[q] * tp.V[q];
             m.template add<true>(tp.W[q], tp.V[q], tp.gradW[q], tp.dx[q]);
         }
+    } else if (moments && Dim == 3) {
+        // FPM's sums as one rank-one update a pair, M += psi phi^T with psi = (W V, V grad W) and
+        // phi = (1, d): a 4 x 4 matrix, a column a vector register with AVX (PairMoments::add's
+        // 3-vectors take scalar operations). Each sum is add's sequence of the same products.
+        using Vec4 = Eigen::Matrix<Real, 4, 1>;
+        Eigen::Matrix<Real, 4, 4> M = Eigen::Matrix<Real, 4, 4>::Zero();
+        int count = 0;
+        for (std::size_t q = 0; q < tp.count; ++q) {
+            const Real V = tp.V[q], wv = tp.W[q] * V;
+            const Vec4 psi(wv, V * tp.gradW[q][0], V * tp.gradW[q][Dim > 1 ? 1 : 0], V * tp.gradW[q][Dim - 1]);
+            const Vec<Dim>& d = tp.dx[q];
+            M.col(0) += psi;
+            M.col(1) += psi * d[0];
+            M.col(2) += psi * d[Dim > 1 ? 1 : 0];
+            M.col(3) += psi * d[Dim - 1];
+            count += wv > 0.0 ? 1 : 0;
+        }
+        m.count = count;
+        m.sumWV = M(0, 0);
+        for (int a = 0; a < Dim; ++a) {
+            m.sumWVd[a] = M(0, 1 + a);
+            m.sumVgradW[a] = M(1 + a, 0);
+            for (int c = 0; c < Dim; ++c) m.sumVgradWd(a, c) = M(1 + a, 1 + c);
+        }
+        sum = M(0, 0); // the kernel sum is sum W V
     } else if (moments) {
         for (std::size_t q = 0; q < tp.count; ++q) {
             sum += tp.W[q] * tp.V[q];
