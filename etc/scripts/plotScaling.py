@@ -2,10 +2,12 @@
 """Plot benchmarks/scaling.csv (benchmarkScaling.py): speed and memory against particle count.
 
     plotScaling.py [--csv benchmarks/scaling.csv] [--out doc/images/scaling.png] [--threads 2]
+                   [--commit abc1234]
 
 Left: fluid particle-steps per second against all particles (fluid + wall), one line per
 dimension and correction, at --threads threads (the median over repeats). Right: peak bytes per
-particle (all particles) against the same axis. Needs matplotlib.
+particle (all particles) against the same axis. Only the rows of --commit (default: the last
+row's; the CSV keeps earlier commits' rows as history). Needs matplotlib.
 """
 import argparse
 import collections
@@ -20,13 +22,17 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--csv", default=os.path.join(ROOT, "benchmarks", "scaling.csv"))
+    ap.add_argument("--commit", default=None, help="the rows of this commit (default: the last row's)")
     ap.add_argument("--out", default=os.path.join(ROOT, "doc", "images", "scaling.png"))
     ap.add_argument("--threads", default="2")
     a = ap.parse_args()
     speed = collections.defaultdict(list)
     memory = collections.defaultdict(list)
     with open(a.csv) as f:
-        for r in csv.DictReader(f):
+        rows = list(csv.DictReader(f))
+    commit = a.commit or rows[-1]["commit"]
+    for r in rows:
+        if r["commit"] == commit:
             n = int(r["fluidParticles"]) + int(r["wallParticles"])
             key = (int(r["dim"]), r["correction"])
             memory[key, n].append(float(r["bytesPerParticle"]))

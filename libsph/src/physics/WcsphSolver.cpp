@@ -168,8 +168,39 @@ void WcsphSolver<Dim>::initialise(bool ratesFromState)
     if (shiftingActive()) s_.fluid.integer("freeSurface");
     s_.fluid.vector("acceleration");
     // A restart reads the rates of the step that wrote the state; a new run computes them.
-    if (!ratesFromState) evaluateRates();
-    else fluidPressures();
+    if (!ratesFromState) {
+        evaluateRates();
+    } else {
+        fluidPressures();
+        prepareRestart();
+    }
+}
+
+template <int Dim>
+void WcsphSolver<Dim>::prepareRestart()
+{
+    // A new run's initial rates search the neighbours and size every pair array before the time
+    // loop. A restart reads its rates, and that set-up, the first touch of the arrays' memory
+    // (0.7 s at 1e5 3D particles, most of it page faults), would fall into its first step: here
+    // it is done once before. It changes nothing of the state: no re-ordering (the first step
+    // sorts and searches afresh, as the uninterrupted run's does) and no rates. (Not for a
+    // parallel run, whose halo is filled later by the caller.)
+    if (halo_) return;
+    lookUpFields();
+    const bool keep = keepOrder_;
+    keepOrder_ = true;
+    rebuildNeighbours();
+    keepOrder_ = keep;
+    --rebuilds_; // not a search of the run's
+    rebuild_ = true;
+    beginPrepare();
+    const std::size_t nf = s_.fluid.size();
+#pragma omp parallel if (Index(nf) >= parallelThreshold)
+    {
+        sourceBalance_.share(nf, [&](std::size_t first, std::size_t count) { sourcePass(first, count, true); });
+#pragma omp barrier
+        preparePasses();
+    }
 }
 
 template <int Dim>

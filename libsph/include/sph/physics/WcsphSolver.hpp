@@ -331,6 +331,7 @@ private:
     bool usesWallSlip() const;        // the walls' tangential fluid velocity is read
     void wallSource(std::size_t iw, const Vec<Dim>& g, const Real* pairW, std::size_t first);
     void fluidPressures(); // the fluid's pressures from its densities
+    void prepareRestart(); // a restart's search and pair arrays before its time loop (initialise)
     bool needsRebuild() const; // evaluateRates(): searchRequired() or movedTooFar()
     void rebuildNeighbours();
     void buildReversePairs();
