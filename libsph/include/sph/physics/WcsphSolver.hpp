@@ -144,9 +144,10 @@ struct SPH_EXPORT WcsphSettings {
     std::vector<Real> domainMin, domainMax;
     // system/sphSolution neighbourSearch { skin 0.3; }: Verlet skin in units of h
     Real skin = 0.3;
-    // neighbourSearch { pairData auto; }: whether the pair loops read stored pair data (distances,
-    // kernel values and gradients, volumes: about 64 bytes a pair in 3D) or recompute it from the
-    // positions in each loop (a target's pairs at a time, from the Verlet list). auto: recomputed
+    // neighbourSearch { pairData auto; }: whether the pair loops read stored pair data (sources,
+    // kernel values and gradient factors: 20 bytes a pair; see the top of this header) or
+    // recompute it from the positions in each loop (a target's pairs at a time, from the Verlet
+    // list). auto: stored, unless that would crowd the memory (runFlow's check); then recomputed
     // where the case allows (no per-pair weights, shifting or surface tension read them).
     enum class PairStorage { Auto, Stored, Recomputed };
     PairStorage pairData = PairStorage::Auto;
