@@ -162,10 +162,10 @@ void WcsphSolver<Dim>::fillPairsPass(std::size_t firstBlock, std::size_t blocks)
     // (Writing straight into the pair arrays, with a branch on the distance: gathering each
     // target's candidates without one first, as pairsOf does, was 10% slower on 2 threads, where
     // this pass waits on memory.)
-    // Lean (lean_), the block's d, V and grad W live only as long as the block too: the rate
-    // passes form them again from the positions and volumes.
-    // Lean, the block's pairs go to the first slots of its Verlet candidates' range, each
-    // target's from pairBegin_ to pairEnd_, and no count pass is needed to place them.
+    // Lean (lean_), the block's d, V and grad W live only as long as the block too (the rate
+    // passes form them again from the positions and volumes), and the block's pairs go to the
+    // first slots of its Verlet candidates' range, each target's from pairBegin_ to pairEnd_, so
+    // no count pass is needed to place them.
     const Real radius2 = radius_ * radius_;
     const bool lean = lean_;
     const auto& offsets = lean ? verletFluid_.offsets : fluidList_.offsets;
@@ -175,18 +175,15 @@ void WcsphSolver<Dim>::fillPairsPass(std::size_t firstBlock, std::size_t blocks)
     forPairBlocks(offsets, firstBlock, blocks,
                   [&](std::size_t i0, std::size_t i1, std::size_t k0, std::size_t k1, std::vector<Real>& r,
                       std::vector<Real>& dWdr) {
-        // Pair kk's d, V and grad W at [kk - k0].
-        Vec<Dim>* dx = pairs_.dx.data() + k0;
-        Real* V = pairs_.V.data() + k0;
-        Vec<Dim>* gradW = pairs_.gradW.data() + k0;
+        // Pair kk's d, V and grad W at [kk - k0]: the stored arrays, or lean the block's scratch.
         if (lean) {
             blockDx.resize(k1 - k0);
             blockGradW.resize(k1 - k0);
             blockV.resize(k1 - k0);
-            dx = blockDx.data();
-            V = blockV.data();
-            gradW = blockGradW.data();
         }
+        Vec<Dim>* const dx = lean ? blockDx.data() : pairs_.dx.data() + k0;
+        Real* const V = lean ? blockV.data() : pairs_.V.data() + k0;
+        Vec<Dim>* const gradW = lean ? blockGradW.data() : pairs_.gradW.data() + k0;
         std::size_t kk = k0;
         for (std::size_t ii = i0; ii < i1; ++ii) {
             const Vec<Dim> xi = x_[ii];
@@ -275,35 +272,37 @@ void WcsphSolver<Dim>::targetSums(std::size_t ii, const TargetPairs& tp, PairMom
             sum += tp.W[q] * tp.V[q];
             m.template add<true>(tp.W[q], tp.V[q], tp.gradW[q], tp.dx[q]);
         }
-    } else if (moments && Dim == 3) {
-        // FPM's sums as one rank-one update a pair, M += psi phi^T with psi = (W V, V grad W) and
-        // phi = (1, d): a 4 x 4 matrix, a column a vector register with AVX (PairMoments::add's
-        // 3-vectors take scalar operations). Each sum is add's sequence of the same products.
-        using Vec4 = Eigen::Matrix<Real, 4, 1>;
-        Eigen::Matrix<Real, 4, 4> M = Eigen::Matrix<Real, 4, 4>::Zero();
-        int count = 0;
-        for (std::size_t q = 0; q < tp.count; ++q) {
-            const Real V = tp.V[q], wv = tp.W[q] * V;
-            const Vec4 psi(wv, V * tp.gradW[q][0], V * tp.gradW[q][Dim > 1 ? 1 : 0], V * tp.gradW[q][Dim - 1]);
-            const Vec<Dim>& d = tp.dx[q];
-            M.col(0) += psi;
-            M.col(1) += psi * d[0];
-            M.col(2) += psi * d[Dim > 1 ? 1 : 0];
-            M.col(3) += psi * d[Dim - 1];
-            count += wv > 0.0 ? 1 : 0;
-        }
-        m.count = count;
-        m.sumWV = M(0, 0);
-        for (int a = 0; a < Dim; ++a) {
-            m.sumWVd[a] = M(0, 1 + a);
-            m.sumVgradW[a] = M(1 + a, 0);
-            for (int c = 0; c < Dim; ++c) m.sumVgradWd(a, c) = M(1 + a, 1 + c);
-        }
-        sum = M(0, 0); // the kernel sum is sum W V
     } else if (moments) {
-        for (std::size_t q = 0; q < tp.count; ++q) {
-            sum += tp.W[q] * tp.V[q];
-            m.template add<false>(tp.W[q], tp.V[q], tp.gradW[q], tp.dx[q]);
+        if constexpr (Dim == 3) {
+            // FPM's sums as one rank-one update a pair, M += psi phi^T with psi = (W V, V grad W)
+            // and phi = (1, d): a 4 x 4 matrix, a column a vector register with AVX
+            // (PairMoments::add's 3-vectors take scalar operations). Each sum is add's sequence
+            // of the same products.
+            using Vec4 = Eigen::Matrix<Real, 4, 1>;
+            Eigen::Matrix<Real, 4, 4> M = Eigen::Matrix<Real, 4, 4>::Zero();
+            int count = 0;
+            for (std::size_t q = 0; q < tp.count; ++q) {
+                const Real V = tp.V[q], wv = tp.W[q] * V;
+                const Vec<3>& g = tp.gradW[q];
+                const Vec<3>& d = tp.dx[q];
+                const Vec4 psi(wv, V * g[0], V * g[1], V * g[2]);
+                M.col(0) += psi;
+                M.col(1) += psi * d[0];
+                M.col(2) += psi * d[1];
+                M.col(3) += psi * d[2];
+                count += wv > 0.0 ? 1 : 0;
+            }
+            m.count = count;
+            m.sumWV = M(0, 0);
+            m.sumWVd = M.row(0).template tail<3>().transpose();
+            m.sumVgradW = M.col(0).template tail<3>();
+            m.sumVgradWd = M.template bottomRightCorner<3, 3>();
+            sum = M(0, 0); // the kernel sum is sum W V
+        } else {
+            for (std::size_t q = 0; q < tp.count; ++q) {
+                sum += tp.W[q] * tp.V[q];
+                m.template add<false>(tp.W[q], tp.V[q], tp.gradW[q], tp.dx[q]);
+            }
         }
     } else {
         for (std::size_t q = 0; q < tp.count; ++q) sum += tp.W[q] * tp.V[q];
